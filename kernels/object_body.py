@@ -1,0 +1,125 @@
+"""Free rigid-body step of the thrown object with linearly implicit contact, over env.
+
+Per contact i (normal n_i from the bone into the object, penetration pen_i, lever r_i from the
+object's centre of mass, bone point velocity w_i) the force on the object is
+    f_i = k pen_i n_i - A_i (J_i v' - w_i),  A_i = (h k + d) n n^T + c_t (I - n n^T),
+with J_i v' = v' + omega' x r_i the object's new point velocity. This gives the 6x6 system
+    (M + h sum J^T A J) v' = M v + h (sum J^T (A w + k pen n) + m g - omega x I omega),
+solved by Cholesky. The forces are then evaluated at v', clamped (fn >= 0, |ft| <= mu fn),
+stored for the bones (equal and opposite), and applied to the object explicitly, so momentum
+passes between object and hand exactly. c_t is the friction damping, capped so that
+c_t |u_t| <= mu fn at the current slip speed.
+"""
+import warp as wp
+
+from .geometry import add_block, cholesky_solve, mat66, quat_integrate, skew, vec6, world_inertia
+
+
+@wp.func
+def contact_matrix(n: wp.vec3, kn_h_dn: float, ct: float):
+    nn = wp.outer(n, n)
+    return nn * kn_h_dn + (wp.identity(n=3, dtype=float) - nn) * ct
+
+
+@wp.func
+def friction_damping(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, mu: float, ct_max: float):
+    un = wp.dot(u, n)
+    fn_est = wp.max(kn * pen - dn * un, 0.0)
+    ut = wp.length(u - n * un)
+    return wp.min(ct_max, mu * fn_est / wp.max(ut, 1.0e-6))
+
+
+@wp.kernel
+def object_step(
+    # model
+    num_bones: int,
+    obj_mass: wp.array(dtype=float),
+    obj_inertia: wp.array(dtype=wp.vec3),
+    gravity: wp.vec3,
+    kn: float,
+    dn: float,
+    mu: float,
+    ct_max: float,
+    h: float,
+    # state in
+    obj_pos_in: wp.array(dtype=wp.vec3),
+    obj_rot_in: wp.array(dtype=wp.quat),
+    obj_vel_in: wp.array(dtype=wp.vec3),
+    obj_omega_in: wp.array(dtype=wp.vec3),
+    contact_point_in: wp.array2d(dtype=wp.vec3),
+    contact_normal_in: wp.array2d(dtype=wp.vec3),
+    contact_pen_in: wp.array2d(dtype=float),
+    contact_bone_vel_in: wp.array2d(dtype=wp.vec3),
+    # out
+    contact_force_out: wp.array2d(dtype=wp.vec3),
+    obj_pos_out: wp.array(dtype=wp.vec3),
+    obj_rot_out: wp.array(dtype=wp.quat),
+    obj_vel_out: wp.array(dtype=wp.vec3),
+    obj_omega_out: wp.array(dtype=wp.vec3),
+):
+    e = wp.tid()
+    m = obj_mass[e]
+    x = obj_pos_in[e]
+    rot = obj_rot_in[e]
+    v = obj_vel_in[e]
+    w = obj_omega_in[e]
+    Iw = world_inertia(rot, obj_inertia[e])
+    Iw_inv = world_inertia(rot, wp.cw_div(wp.vec3(1.0), obj_inertia[e]))
+    gyro = wp.cross(w, Iw * w)
+
+    A = mat66()
+    A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
+    A = add_block(A, 3, 3, Iw)
+    lin = v * m + (gravity * m) * h
+    ang = Iw * w - gyro * h
+    for b in range(num_bones):
+        pen = contact_pen_in[e, b]
+        if pen > 0.0:
+            n = contact_normal_in[e, b]
+            r = contact_point_in[e, b] - x
+            wb = contact_bone_vel_in[e, b]
+            u = v + wp.cross(w, r) - wb
+            ct = friction_damping(u, n, pen, kn, dn, mu, ct_max)
+            C = contact_matrix(n, kn * h + dn, ct)
+            S = skew(r)
+            # J = [I, -S]; J^T C J = [[C, -C S], [S C, -S C S]]
+            A = add_block(A, 0, 0, C * h)
+            A = add_block(A, 0, 3, -(C * S) * h)
+            A = add_block(A, 3, 0, (S * C) * h)
+            A = add_block(A, 3, 3, -(S * C * S) * h)
+            g = C * wb + n * (kn * pen)
+            lin += g * h
+            ang += wp.cross(r, g) * h
+    rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
+    sol = cholesky_solve(A, rhs, 6)
+    v1 = wp.vec3(sol[0], sol[1], sol[2])
+    w1 = wp.vec3(sol[3], sol[4], sol[5])
+
+    force = wp.vec3()
+    torque = wp.vec3()
+    for b in range(num_bones):
+        pen = contact_pen_in[e, b]
+        f = wp.vec3()
+        if pen > 0.0:
+            n = contact_normal_in[e, b]
+            r = contact_point_in[e, b] - x
+            wb = contact_bone_vel_in[e, b]
+            u0 = v + wp.cross(w, r) - wb
+            ct = friction_damping(u0, n, pen, kn, dn, mu, ct_max)
+            u1 = v1 + wp.cross(w1, r) - wb
+            f = n * (kn * pen) - contact_matrix(n, kn * h + dn, ct) * u1
+            fn = wp.max(wp.dot(f, n), 0.0)
+            ft = f - n * wp.dot(f, n)
+            ftl = wp.length(ft)
+            if ftl > mu * fn:
+                ft = ft * (mu * fn / ftl)
+            f = n * fn + ft
+            force += f
+            torque += wp.cross(r, f)
+        contact_force_out[e, b] = f
+    v_new = v + (force / m + gravity) * h
+    w_new = w + Iw_inv * (torque - gyro) * h
+    obj_vel_out[e] = v_new
+    obj_omega_out[e] = w_new
+    obj_pos_out[e] = x + v_new * h
+    obj_rot_out[e] = quat_integrate(rot, w_new, h)

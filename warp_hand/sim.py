@@ -1,0 +1,228 @@
+"""The batched hand simulator: state, control and the substep loop.
+
+All arrays are world-major: (num_envs, ...) with units in the field comments. Two HandStates swap
+each substep; on CUDA the substeps of one policy step are captured once as a CUDA graph and
+replayed, with no host synchronisation inside.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import warp as wp
+
+from warp_hand.kernels.contact import bone_object_contact
+from warp_hand.kernels.hand_dynamics import hand_dynamics
+from warp_hand.kernels.hand_kinematics import hand_kinematics
+from warp_hand.kernels.object_body import object_step
+from warp_hand.kernels.reset import reset_envs
+from warp_hand.kernels.wrist import process_targets, wrist_command, wrist_step
+
+from .model import HandModel
+
+
+class HandState:
+    """What changes each substep.
+
+    q, qd: joint angles [rad] and rates [rad/s], (env, links), relative to the wrist.
+    wrist_pos [m], wrist_rot (quat xyzw), wrist_vel [m/s], wrist_omega [rad/s], (env,).
+    obj_pos [m], obj_rot, obj_vel [m/s] (centre of mass), obj_omega [rad/s], (env,), world frame.
+    """
+
+    def __init__(self, model: HandModel):
+        n, nl, d = model.num_envs, model.num_links, model.device
+        self.q = wp.zeros((n, nl), dtype=float, device=d)
+        self.qd = wp.zeros((n, nl), dtype=float, device=d)
+        self.wrist_pos = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.wrist_rot = wp.array(np.tile([0, 0, 0, 1.0], (n, 1)).astype(np.float32), dtype=wp.quat, device=d)
+        self.wrist_vel = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.wrist_omega = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.obj_pos = wp.array(np.tile([0, 10.0, 0], (n, 1)).astype(np.float32), dtype=wp.vec3, device=d)
+        self.obj_rot = wp.array(np.tile([0, 0, 0, 1.0], (n, 1)).astype(np.float32), dtype=wp.quat, device=d)
+        self.obj_vel = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.obj_omega = wp.zeros(n, dtype=wp.vec3, device=d)
+
+    FIELDS = ("q", "qd", "wrist_pos", "wrist_rot", "wrist_vel", "wrist_omega",
+              "obj_pos", "obj_rot", "obj_vel", "obj_omega")
+
+    def assign(self, other: "HandState") -> None:
+        for name in self.FIELDS:
+            wp.copy(getattr(self, name), getattr(other, name))
+
+
+class HandControl:
+    """Inputs held over a policy step.
+
+    q_target: PD targets [rad], (env, links); DIP entries are overwritten by 2/3 of PIP.
+    wrist_vel_cmd [m/s], wrist_omega_cmd [rad/s], (env,): the kinematic wrist's motion.
+    """
+
+    def __init__(self, model: HandModel):
+        n, nl, d = model.num_envs, model.num_links, model.device
+        self.q_target = wp.zeros((n, nl), dtype=float, device=d)
+        self.wrist_vel_cmd = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.wrist_omega_cmd = wp.zeros(n, dtype=wp.vec3, device=d)
+
+
+class Derived:
+    """Quantities computed from the state inside a substep (kinematics, contacts)."""
+
+    def __init__(self, model: HandModel):
+        n, nl, nb, d = model.num_envs, model.num_links, model.num_bones, model.device
+        self.pd_target = wp.zeros((n, nl), dtype=float, device=d)
+        self.link_pos = wp.zeros((n, nl), dtype=wp.vec3, device=d)
+        self.link_axis = wp.zeros((n, nl), dtype=wp.vec3, device=d)
+        self.link_omega = wp.zeros((n, nl), dtype=wp.vec3, device=d)
+        self.body_pos = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.body_rot = wp.zeros((n, nb), dtype=wp.quat, device=d)
+        self.body_com = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.body_vel = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.body_omega = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.body_inertia = wp.zeros((n, nb), dtype=wp.mat33, device=d)
+        self.contact_point = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.contact_normal = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.contact_pen = wp.zeros((n, nb), dtype=float, device=d)
+        self.contact_bone_vel = wp.zeros((n, nb), dtype=wp.vec3, device=d)
+        self.contact_force = wp.zeros((n, nb), dtype=wp.vec3, device=d)  # on the object [N]
+
+
+class HandSim:
+    """Steps num_envs hands and objects; ``step()`` runs ``substeps`` substeps of model.params.dt."""
+
+    def __init__(self, model: HandModel, substeps: int = 1, use_graph: bool | None = None):
+        if substeps < 1:
+            raise ValueError(f"substeps must be at least 1, not {substeps}")
+        self.model = model
+        self.substeps = substeps
+        self.dt = model.params.dt
+        self.state = HandState(model)
+        self._next = HandState(model)
+        self.control = HandControl(model)
+        self.derived = Derived(model)
+        self.timers: dict[str, float] | None = None
+        self.use_graph = model.device.is_cuda if use_graph is None else use_graph
+        if self.use_graph and not model.device.is_cuda:
+            raise ValueError("CUDA graphs need a CUDA device")
+        self._graph = None
+
+    # --- one substep, kernel by kernel --------------------------------------------------------
+    def _launch(self, name, kernel, dim, inputs, outputs):
+        if self.timers is None:
+            wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
+            return
+        wp.synchronize_device(self.model.device)  # profiling pass only (warp_hand.kernels.bench)
+        t0 = time.perf_counter()
+        wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
+        wp.synchronize_device(self.model.device)
+        self.timers[name] = self.timers.get(name, 0.0) + time.perf_counter() - t0
+
+    def kinematics(self, s: HandState) -> None:
+        m, d = self.model, self.derived
+        self._launch("kinematics", hand_kinematics, (m.num_envs, m.num_chains),
+                     inputs=[m.chain_start, m.chain_len, m.chain_root_body, m.link_offset, m.link_rest_rot,
+                             m.link_axis, m.link_body, m.body_fixed_pos, m.body_fixed_rot, m.body_com,
+                             m.body_inertia, s.q, s.qd, s.wrist_pos, s.wrist_rot, s.wrist_vel, s.wrist_omega],
+                     outputs=[d.link_pos, d.link_axis, d.link_omega, d.body_pos, d.body_rot, d.body_com,
+                              d.body_vel, d.body_omega, d.body_inertia])
+
+    def substep(self, s0: HandState, s1: HandState) -> None:
+        m, d, c, p, h = self.model, self.derived, self.control, self.model.params, self.dt
+        self.kinematics(s0)
+        self._launch("contact", bone_object_contact, (m.num_envs, m.num_bones),
+                     inputs=[m.body_length, m.body_radius, m.obj_shape, m.obj_size, d.body_pos, d.body_rot,
+                             d.body_com, d.body_vel, d.body_omega, s0.obj_pos, s0.obj_rot],
+                     outputs=[d.contact_point, d.contact_normal, d.contact_pen, d.contact_bone_vel])
+        self._launch("object", object_step, m.num_envs,
+                     inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
+                             p.contact_damping, p.friction, p.tangential_damping, h, s0.obj_pos, s0.obj_rot,
+                             s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal, d.contact_pen,
+                             d.contact_bone_vel],
+                     outputs=[d.contact_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
+        self._launch("dynamics", hand_dynamics, (m.num_envs, m.num_chains),
+                     inputs=[m.chain_start, m.chain_len, m.link_body, m.link_kp, m.link_kd, m.link_qmin,
+                             m.link_qmax, p.limit_k_per_kp, p.limit_d_per_kd, m.body_mass, m.gravity, m.pd_mode, h,
+                             s0.q, s0.qd, s0.wrist_pos, s0.wrist_vel, s0.wrist_omega, d.link_pos, d.link_axis,
+                             d.link_omega, d.body_com, d.body_inertia, d.contact_point, d.contact_pen,
+                             d.contact_force, d.pd_target, c.wrist_vel_cmd, c.wrist_omega_cmd],
+                     outputs=[s1.q, s1.qd])
+        self._launch("wrist", wrist_step, m.num_envs,
+                     inputs=[h, s0.wrist_pos, s0.wrist_rot, c.wrist_vel_cmd, c.wrist_omega_cmd],
+                     outputs=[s1.wrist_pos, s1.wrist_rot, s1.wrist_vel, s1.wrist_omega])
+
+    def _policy_step(self) -> None:
+        m = self.model
+        self._launch("targets", process_targets, (m.num_envs, m.num_links),
+                     inputs=[m.link_coupled_to, m.link_coupling_ratio, m.link_qmin, m.link_qmax,
+                             self.control.q_target],
+                     outputs=[self.derived.pd_target])
+        s0, s1 = self.state, self._next
+        for _ in range(self.substeps):
+            self.substep(s0, s1)
+            s0, s1 = s1, s0
+        if s0 is not self.state:
+            self.state.assign(s0)
+
+    def step(self) -> None:
+        """Advance every env by substeps * dt seconds."""
+        if not self.use_graph:
+            self._policy_step()
+            return
+        if self._graph is None:
+            wp.force_load(device=self.model.device)
+            with wp.ScopedCapture(device=self.model.device) as cap:
+                self._policy_step()
+            self._graph = cap.graph
+        wp.capture_launch(self._graph)
+
+    # --- control and reset ---------------------------------------------------------------------
+    def set_wrist_target(self, pos: wp.array, rot: wp.array, duration: float | None = None) -> None:
+        """Command the wrist to reach pose (pos (env,) vec3 [m], rot (env,) quat) after `duration` s
+        (default: one policy step)."""
+        duration = duration if duration is not None else self.substeps * self.dt
+        self._launch("wrist_cmd", wrist_command, self.model.num_envs,
+                     inputs=[duration, self.state.wrist_pos, self.state.wrist_rot, pos, rot],
+                     outputs=[self.control.wrist_vel_cmd, self.control.wrist_omega_cmd])
+
+    def reset(self, mask: wp.array, q: wp.array, wrist_pos: wp.array, wrist_rot: wp.array, obj_pos: wp.array,
+              obj_rot: wp.array, obj_vel: wp.array, obj_omega: wp.array) -> None:
+        """Reset the envs whose mask (env,) int is nonzero: joints at rest at q (env, links) with zero rates,
+        targets = q, the wrist still at the given pose, the object at the given pose and velocity.
+        Other envs are untouched."""
+        s, c, m = self.state, self.control, self.model
+        self._launch("reset", reset_envs, (m.num_envs, m.num_links),
+                     inputs=[mask, q, wrist_pos, wrist_rot, obj_pos, obj_rot, obj_vel, obj_omega],
+                     outputs=[s.q, s.qd, c.q_target, s.wrist_pos, s.wrist_rot, s.wrist_vel, s.wrist_omega,
+                              c.wrist_vel_cmd, c.wrist_omega_cmd, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega])
+
+    # --- host-side diagnostics (not for the hot path) --------------------------------------------
+    def energy(self) -> np.ndarray:
+        """Kinetic + gravitational potential energy [J] of the moving bones and the object, (env,)."""
+        self.kinematics(self.state)
+        m, d, s = self.model, self.derived, self.state
+        g = np.array(m.params.gravity)
+        dyn = m.spec.body_link >= 0
+        mass = m.spec.body_mass[dyn]
+        v = d.body_vel.numpy()[:, dyn]
+        w = d.body_omega.numpy()[:, dyn]
+        inertia = d.body_inertia.numpy()[:, dyn]
+        com = d.body_com.numpy()[:, dyn]
+        e_hand = (0.5 * mass * (v**2).sum(-1) + 0.5 * np.einsum("ebi,ebij,ebj->eb", w, inertia, w)
+                  - mass * (com @ g)).sum(-1)
+        om = m.obj_mass.numpy()
+        ov, ow, op = s.obj_vel.numpy(), s.obj_omega.numpy(), s.obj_pos.numpy()
+        rot = s.obj_rot.numpy()
+        e_obj = 0.5 * om * (ov**2).sum(-1) - om * (op @ g)
+        for i in range(m.num_envs):
+            R = quat_to_matrix(rot[i])
+            I_w = R @ np.diag(m.obj_inertia.numpy()[i]) @ R.T
+            e_obj[i] += 0.5 * ow[i] @ I_w @ ow[i]
+        return e_hand + e_obj
+
+
+def quat_to_matrix(q) -> np.ndarray:
+    x, y, z, w = q
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
