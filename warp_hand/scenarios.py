@@ -1,0 +1,97 @@
+"""Ready-made set-ups on a HandSim: hand poses, drops and throws at the palm (host side).
+
+Used by the tests, `warp-hand throw` and `warp-hand bench`. Angles in degrees where named so.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from .model import HandModel, quat_axis_angle, quat_mul
+from .sim import HandSim, quat_to_matrix
+
+# palm centre in the wrist frame [m]: between the metacarpals, on the palm surface
+PALM_CENTRE = np.array([0.0, 0.045, 0.011])
+PALM_NORMAL = np.array([0.0, 0.0, 1.0])
+
+# a loose cup: fingers half bent, thumb raised in front of the palm (degrees)
+OPEN_POSE = {"IndexMCP.x": 50, "MiddleMCP.x": 50, "RingMCP.x": 50, "LittleMCP.x": 50, "IndexPIP.x": 40,
+             "MiddlePIP.x": 40, "RingPIP.x": 40, "LittlePIP.x": 40, "TMC.x": 40, "TMC.z": 20}
+# a closed grasp around a 7 cm ball in the open pose's cup (found by a batched search of targets)
+GRASP_POSE = {"IndexMCP.x": 61, "MiddleMCP.x": 61, "RingMCP.x": 61, "LittleMCP.x": 61, "IndexPIP.x": 42,
+              "MiddlePIP.x": 42, "RingPIP.x": 42, "LittlePIP.x": 42, "TMC.x": 41, "TMC.z": 14, "TMC.y": 46,
+              "ThumbMCP.x": 43, "ThumbIP.x": 66}
+
+
+def pose_vector(model: HandModel, pose_deg: dict[str, float]) -> np.ndarray:
+    """Joint vector [rad] (links,) from {dof name: degrees}; DIPs follow their PIP (Eq. 4.1)."""
+    spec = model.spec
+    q = np.zeros(spec.num_links)
+    for name, deg in pose_deg.items():
+        q[spec.link_index(name)] = math.radians(deg)
+    c = spec.link_coupled_to >= 0
+    q[c] = spec.link_coupling_ratio[c] * q[spec.link_coupled_to[c]]
+    return np.clip(q, spec.link_qmin, spec.link_qmax)
+
+
+def palm_up_rotation(tilt_fingers_deg: float = 20.0, tilt_thumb_deg: float = 15.0) -> np.ndarray:
+    """Wrist rotation (quat) with the palm facing up, fingers along world -z, tilted down by the angles."""
+    return quat_mul(quat_axis_angle([0, 0, 1], math.radians(-tilt_thumb_deg)),
+                    quat_axis_angle([1, 0, 0], math.radians(-90.0 - tilt_fingers_deg)))
+
+
+def palm_frame(wrist_pos: np.ndarray, wrist_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World palm centre and palm normal for one wrist pose."""
+    R = quat_to_matrix(wrist_rot)
+    return wrist_pos + R @ PALM_CENTRE, R @ PALM_NORMAL
+
+
+def reset_all(sim: HandSim, q: np.ndarray, wrist_pos, wrist_rot, obj_pos, obj_vel, obj_rot=None, obj_omega=None,
+              mask=None) -> None:
+    """Reset envs (all, or where mask is nonzero) from host arrays; single vectors are broadcast."""
+    n = sim.model.num_envs
+    d = sim.model.device
+
+    def rows(x, width):
+        x = np.asarray(x, dtype=np.float32)
+        return np.broadcast_to(x, (n, width)).copy()
+
+    mask = np.ones(n, np.int32) if mask is None else np.asarray(mask, np.int32)
+    obj_rot = [0.0, 0.0, 0.0, 1.0] if obj_rot is None else obj_rot
+    obj_omega = [0.0, 0.0, 0.0] if obj_omega is None else obj_omega
+    sim.reset(wp.array(mask, dtype=int, device=d), wp.array(rows(q, sim.model.num_links), dtype=float, device=d),
+              wp.array(rows(wrist_pos, 3), dtype=wp.vec3, device=d),
+              wp.array(rows(wrist_rot, 4), dtype=wp.quat, device=d),
+              wp.array(rows(obj_pos, 3), dtype=wp.vec3, device=d),
+              wp.array(rows(obj_rot, 4), dtype=wp.quat, device=d),
+              wp.array(rows(obj_vel, 3), dtype=wp.vec3, device=d),
+              wp.array(rows(obj_omega, 3), dtype=wp.vec3, device=d))
+
+
+def random_throws(model: HandModel, rng: np.random.Generator, wrist_pos: np.ndarray, wrist_rot: np.ndarray,
+                  dist=(0.16, 0.24), speed=(1.0, 3.0), spread=0.02):
+    """Objects 16-24 cm in front of each palm, flying at it (with a random offset and spin).
+
+    Returns obj_pos, obj_vel, obj_rot, obj_omega as (env, .) arrays."""
+    n = model.num_envs
+    pos = np.zeros((n, 3))
+    vel = np.zeros((n, 3))
+    for e in range(n):
+        c, nrm = palm_frame(wrist_pos[e], wrist_rot[e])
+        start = c + nrm * rng.uniform(*dist) + rng.normal(0.0, spread, 3)
+        aim = c + rng.normal(0.0, spread, 3)
+        direction = (aim - start) / np.linalg.norm(aim - start)
+        pos[e] = start
+        vel[e] = direction * rng.uniform(*speed)
+    axes = rng.normal(size=(n, 3))
+    rot = np.stack([quat_axis_angle(a, rng.uniform(0, 2 * math.pi)) for a in axes])
+    omega = rng.normal(0.0, 3.0, (n, 3))
+    return pos, vel, rot, omega
+
+
+def random_targets(model: HandModel, rng: np.random.Generator) -> np.ndarray:
+    """Uniform random PD targets within the joint limits, (env, links) [rad]."""
+    lo, hi = model.spec.link_qmin, model.spec.link_qmax
+    return (lo + (hi - lo) * rng.uniform(size=(model.num_envs, len(lo)))).astype(np.float32)
