@@ -1,0 +1,50 @@
+"""The `warp-hand` command: one entry point with subcommands."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def _device_ok(name: str) -> str | None:
+    import warp as wp
+
+    wp.config.quiet = True
+    wp.init()
+    try:
+        wp.get_device(name)
+    except (RuntimeError, ValueError):
+        return f"unknown or unavailable device {name!r}; available: {', '.join(d.alias for d in wp.get_devices())}"
+    return None
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    p = argparse.ArgumentParser(prog="warp-hand", description="Physics-based hand animation that learns to catch.")
+    sub = p.add_subparsers(dest="command", required=True)
+    t = sub.add_parser("throw", help="simulate one throw at the open palm and print what happened (writes nothing)")
+    t.add_argument("--shape", default="sphere", choices=["sphere", "cube", "capsule", "prism"])
+    t.add_argument("--speed", type=float, default=2.0, help="throw speed [m/s], default 2")
+    t.add_argument("--duration", type=float, default=1.0, help="simulated seconds, default 1")
+    t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
+    sub.add_parser("bench", help="benchmark the simulator (see `warp-hand bench --help`)", add_help=False)
+    if argv and argv[0] == "bench":
+        from warp_hand.kernels.bench import main as bench_main
+
+        return bench_main(argv[1:])
+    a = p.parse_args(argv)
+    if a.command == "throw":
+        if not 0.0 < a.speed <= 20.0:
+            p.error(f"--speed must be in (0, 20] m/s, not {a.speed}")
+        if not 0.0 < a.duration <= 60.0:
+            p.error(f"--duration must be in (0, 60] s, not {a.duration}")
+        err = _device_ok(a.device)
+        if err:
+            p.error(err)
+        from .throw_demo import main_throw
+
+        return main_throw(a)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
