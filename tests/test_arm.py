@@ -41,7 +41,7 @@ def test_arm_fk_matches_mujoco():
         assert np.allclose(pos[e], p_ref, atol=1e-5)
         dot = abs(np.dot(rot[e], [q_ref[1], q_ref[2], q_ref[3], q_ref[0]]))
         assert dot > 1 - 1e-5
-        p_host, r_host = spec.fk(qs[e])
+        p_host, _r_host = spec.fk(qs[e])
         assert np.allclose(p_host, p_ref, atol=1e-9)
 
 

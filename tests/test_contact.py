@@ -2,7 +2,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from warp_hand.model import HandBuilder, quat_axis_angle, quat_mul
 from warp_hand.scenarios import GRASP_POSE, OPEN_POSE, palm_frame, palm_up_rotation, pose_vector, reset_all
@@ -45,7 +44,7 @@ def drop_sphere(sim, steps):
     model = sim.model
     wrist = np.array([0.0, 1.0, 0.0])
     rot = palm_up_rotation()
-    centre, normal = palm_frame(wrist, rot)
+    centre, _normal = palm_frame(wrist, rot)
     start = centre + np.array([0.0, 0.035 + 0.05, 0.0])
     reset_all(sim, pose_vector(model, OPEN_POSE), wrist, rot, start, [0.0, 0.0, 0.0])
     track, pen = [], []

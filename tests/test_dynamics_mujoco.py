@@ -7,10 +7,9 @@ import dataclasses
 
 import mujoco
 import numpy as np
-import pytest
 import warp as wp
-
 from mujoco_hand import base_force, hand_mjcf
+
 from warp_hand.model import HandBuilder, quat_axis_angle, quat_mul
 from warp_hand.sim import HandSim
 
@@ -56,8 +55,8 @@ def run_pair(pd_mode, dt_warp, dt_mj, duration, integrator="implicitfast", seed=
               wp.array([BASE_QUAT], dtype=wp.quat), wp.array([[0, 50.0, 0]], dtype=wp.vec3),
               wp.array([[0, 0, 0, 1.0]], dtype=wp.quat), wp.zeros(1, dtype=wp.vec3), wp.zeros(1, dtype=wp.vec3))
     phases = len(schedule)
-    ratio = int(round(dt_warp / dt_mj))
-    steps = int(round(duration / dt_warp))
+    ratio = round(dt_warp / dt_mj)
+    steps = round(duration / dt_warp)
     q_w, q_m = [], []
     for i in range(steps):
         phase = min(i * phases // steps, phases - 1)

@@ -45,7 +45,7 @@ class ArmSpec:
     lengths: dict[str, float]
 
     @classmethod
-    def load(cls, doc: dict | None = None) -> "ArmSpec":
+    def load(cls, doc: dict | None = None) -> ArmSpec:
         doc = doc if doc is not None else load_json("arm.json")
         names, offs, pre, axes, lo, hi, lengths = [], [], [], [], [], [], {}
         for joint in doc["joints"]:

@@ -137,15 +137,15 @@ def load_hand_spec(doc: dict | None = None) -> HandSpec:
             for k, dof in enumerate(j["dofs"]):
                 lo, hi = (math.radians(v) for v in dof["limit"])
                 first = k == 0
-                links.append(dict(
-                    name=f"{j['name']}.{dof['axis']}",
-                    offset=np.array(j["pos"]) * 1e-2 if first else np.zeros(3),
-                    rest_rot=quat_from_euler_zxy(*j["rest_rot_deg"]) if first else np.array([0.0, 0, 0, 1]),
-                    axis=np.array(AXES[dof["axis"]]),
-                    body=bone if k == len(j["dofs"]) - 1 else -1,
-                    kp=kp_m * body_mass[bone], kd=kd_m * body_mass[bone], qmin=lo, qmax=hi,
-                    coupled=dof.get("coupled_to"),
-                ))
+                links.append({
+                    "name": f"{j['name']}.{dof['axis']}",
+                    "offset": np.array(j["pos"]) * 1e-2 if first else np.zeros(3),
+                    "rest_rot": quat_from_euler_zxy(*j["rest_rot_deg"]) if first else np.array([0.0, 0, 0, 1]),
+                    "axis": np.array(AXES[dof["axis"]]),
+                    "body": bone if k == len(j["dofs"]) - 1 else -1,
+                    "kp": kp_m * body_mass[bone], "kd": kd_m * body_mass[bone], "qmin": lo, "qmax": hi,
+                    "coupled": dof.get("coupled_to"),
+                })
                 if first:
                     joint_first_link[j["name"]] = len(links) - 1
             body_link[bone] = len(links) - 1
@@ -215,7 +215,7 @@ class SimParams:
     tangential_damping: float
 
     @classmethod
-    def load(cls, doc: dict | None = None) -> "SimParams":
+    def load(cls, doc: dict | None = None) -> SimParams:
         doc = doc if doc is not None else load_json("sim.json")
         c = doc["contact"]
         p = cls(dt=float(doc["dt"]), gravity=tuple(float(g) for g in doc["gravity"]), pd_mode=doc["pd_mode"],

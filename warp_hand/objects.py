@@ -23,7 +23,7 @@ class ObjectTable:
     shapes: list[ObjectShape]
 
     @classmethod
-    def load(cls, doc: dict | None = None) -> "ObjectTable":
+    def load(cls, doc: dict | None = None) -> ObjectTable:
         doc = doc if doc is not None else load_json("objects.json")
         shapes = []
         for i, s in enumerate(doc["shapes"]):

@@ -45,7 +45,7 @@ class HandState:
     FIELDS = ("q", "qd", "wrist_pos", "wrist_rot", "wrist_vel", "wrist_omega",
               "obj_pos", "obj_rot", "obj_vel", "obj_omega")
 
-    def assign(self, other: "HandState") -> None:
+    def assign(self, other: HandState) -> None:
         for name in self.FIELDS:
             wp.copy(getattr(self, name), getattr(other, name))
 

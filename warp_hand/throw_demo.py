@@ -34,7 +34,7 @@ def run_throw(shape: str = "sphere", speed: float = 2.0, distance: float = 0.20,
     first_contact = None
     max_pen = 0.0
     contacts_over_time = []
-    steps = int(round(duration / (sim.substeps * sim.dt)))
+    steps = round(duration / (sim.substeps * sim.dt))
     t0 = time.perf_counter()
     for i in range(steps):
         t = i * sim.substeps * sim.dt
