@@ -61,3 +61,28 @@ def test_t_pose_reach_and_palm_down():
     q[spec.names.index("elbow_y")] = np.radians(-90)
     p2, _ = spec.fk(q)
     assert np.allclose(p2, spec.shoulder_pos + [-0.35, 0, 0.25], atol=1e-9)
+
+
+def test_hand_wrist_follows_the_arm():
+    """Arm angles -> ArmFK -> the hand's kinematic wrist reaches that pose after one policy step."""
+    from warp_hand.model import HandBuilder
+    from warp_hand.scenarios import reset_all
+    from warp_hand.sim import HandSim
+
+    spec = ArmSpec.load()
+    n = 3
+    model = HandBuilder().finalize(n, "cpu")
+    sim = HandSim(model, substeps=16)  # 60 Hz arm step at 1 kHz physics (16 ms)
+    fk = ArmFK(spec, n, "cpu")
+    rng = np.random.default_rng(11)
+    q0 = spec.qmin + (spec.qmax - spec.qmin) * rng.uniform(0.3, 0.7, size=(n, 7))
+    p0, r0 = fk(wp.array(q0.astype(np.float32), dtype=float))
+    reset_all(sim, np.zeros(model.num_links), p0.numpy(), r0.numpy(), [0, 50.0, 0], [0, 0, 0])
+    q1 = q0 + np.radians(3.0) * rng.choice([-1.0, 1.0], size=(n, 7))  # one reactive action: 3 degrees per DOF
+    p1, r1 = fk(wp.array(q1.astype(np.float32), dtype=float))
+    sim.set_wrist_target(p1, r1)
+    sim.step()
+    assert np.allclose(sim.state.wrist_pos.numpy(), p1.numpy(), atol=1e-5)
+    dots = np.abs(np.sum(sim.state.wrist_rot.numpy() * r1.numpy(), axis=1))
+    assert np.all(dots > 1 - 1e-6)
+    assert np.linalg.norm(sim.state.wrist_vel.numpy(), axis=1).min() > 0.01  # it really moved
