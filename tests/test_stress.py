@@ -83,3 +83,31 @@ def test_reset_of_a_subset_leaves_the_others_untouched():
     assert np.allclose(sim.state.obj_pos.numpy()[mask == 1], [0, 3.0, 0])
     # and stepping after the reset still advances the untouched envs as if nothing happened
     wp.synchronize()
+
+
+def test_bang_bang_targets_at_the_limits_are_stable_at_1ms():
+    """Targets jumping between the joint limits every 40 ms for 2 s with the thesis gains at dt = 1 ms:
+    finite, within the limits (the PD never overshoots: it is overdamped) and settled at each end."""
+    model = HandBuilder().finalize(2, "cpu")
+    assert model.params.dt == 1e-3
+    sim = HandSim(model, substeps=40)
+    reset_all(sim, np.zeros(model.num_links), [0, 1.0, 0], [0, 0, 0, 1.0], [0, 50.0, 0], [0, 0, 0])
+    lo, hi = model.spec.link_qmin.astype(np.float32), model.spec.link_qmax.astype(np.float32)
+    worst = 0.0
+    for k in range(50):
+        t = np.stack([hi, lo]) if k % 2 == 0 else np.stack([lo, hi])
+        sim.control.q_target.assign(t)
+        sim.step()
+        q = sim.state.q.numpy()
+        assert np.isfinite(q).all()
+        worst = max(worst, np.max(lo - q), np.max(q - hi))
+    assert worst < 1e-3, f"{worst:.2e} rad beyond a limit"
+    # after the last 40 ms each joint has covered more than 80% of its jump: the overdamped PD's slow
+    # pole kp/kd = 46.7/s leaves exp(-0.040 * 46.7) = 15% (measured at most 14%)
+    expect = np.stack([lo, hi])
+    c = model.spec.link_coupled_to >= 0
+    expect[:, c] = np.clip(model.spec.link_coupling_ratio[c] * expect[:, model.spec.link_coupled_to[c]], lo[c], hi[c])
+    jump = np.abs(np.stack([hi, lo]) - np.stack([lo, hi]))
+    before = np.stack([hi, lo])[:, model.spec.link_coupled_to[c]]  # the previous PIP targets
+    jump[:, c] = np.abs(expect[:, c] - np.clip(model.spec.link_coupling_ratio[c] * before, lo[c], hi[c]))
+    assert np.all(np.abs(sim.state.q.numpy() - expect) <= 0.2 * jump + 1e-4)
