@@ -29,6 +29,12 @@ def friction_damping(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, m
     return wp.min(ct_max, mu * fn_est / wp.max(ut, 1.0e-6))
 
 
+@wp.func
+def contact_damping(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, mu: float, ct_max: float, h: float):
+    """A_i of one contact, its friction damping capped at the current slip speed u."""
+    return contact_matrix(n, kn * h + dn, friction_damping(u, n, pen, kn, dn, mu, ct_max))
+
+
 @wp.kernel
 def object_step(
     # model
@@ -78,9 +84,7 @@ def object_step(
             n = contact_normal_in[e, b]
             r = contact_point_in[e, b] - x
             wb = contact_bone_vel_in[e, b]
-            u = v + wp.cross(w, r) - wb
-            ct = friction_damping(u, n, pen, kn, dn, mu, ct_max)
-            C = contact_matrix(n, kn * h + dn, ct)
+            C = contact_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h)
             S = skew(r)
             # J = [I, -S]; J^T C J = [[C, -C S], [S C, -S C S]]
             A = add_block(A, 0, 0, C * h)
@@ -104,10 +108,8 @@ def object_step(
             n = contact_normal_in[e, b]
             r = contact_point_in[e, b] - x
             wb = contact_bone_vel_in[e, b]
-            u0 = v + wp.cross(w, r) - wb
-            ct = friction_damping(u0, n, pen, kn, dn, mu, ct_max)
-            u1 = v1 + wp.cross(w1, r) - wb
-            f = n * (kn * pen) - contact_matrix(n, kn * h + dn, ct) * u1
+            C = contact_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h)
+            f = n * (kn * pen) - C * (v1 + wp.cross(w1, r) - wb)
             fn = wp.max(wp.dot(f, n), 0.0)
             ft = f - n * wp.dot(f, n)
             ftl = wp.length(ft)
