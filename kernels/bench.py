@@ -31,7 +31,8 @@ def _per_env_bytes(sim) -> int:
 
 def bench_one(device: str, num_envs: int, substeps: int, steps: int | None, seed: int = 0,
               profile: bool = True) -> dict:
-    from warp_hand.model import HandBuilder, quat_axis_angle
+    from warp_hand.model import HandBuilder
+    from warp_hand.rotations import quat_axis_angle
     from warp_hand.scenarios import random_targets, random_throws
     from warp_hand.sim import HandSim
 

@@ -50,7 +50,7 @@ def test_t_pose_reach_and_palm_down():
     spec = ArmSpec.load()
     p, r = spec.fk(np.zeros(7))
     assert np.allclose(p, spec.shoulder_pos + [-0.60, 0, 0], atol=1e-12)
-    from warp_hand.sim import quat_to_matrix
+    from warp_hand.rotations import quat_to_matrix
 
     R = quat_to_matrix(r)
     assert np.allclose(R[:, 1], [-1, 0, 0], atol=1e-9)  # fingers along the arm

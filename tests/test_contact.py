@@ -3,9 +3,10 @@ import math
 
 import numpy as np
 
-from warp_hand.model import HandBuilder, quat_axis_angle, quat_mul
+from warp_hand.model import HandBuilder
+from warp_hand.rotations import quat_axis_angle, quat_mul, quat_to_matrix
 from warp_hand.scenarios import GRASP_POSE, OPEN_POSE, palm_frame, palm_up_rotation, pose_vector, reset_all
-from warp_hand.sim import HandSim, quat_to_matrix
+from warp_hand.sim import HandSim
 
 FAR = np.array([0.0, 50.0, 0.0])  # a wrist far from the objects
 

@@ -10,7 +10,8 @@ import numpy as np
 import warp as wp
 from mujoco_hand import base_force, hand_mjcf
 
-from warp_hand.model import HandBuilder, quat_axis_angle, quat_mul
+from warp_hand.model import HandBuilder
+from warp_hand.rotations import quat_axis_angle, quat_mul
 from warp_hand.sim import HandSim
 
 BASE_POS = np.array([0.1, 1.2, 0.3])

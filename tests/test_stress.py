@@ -2,7 +2,8 @@
 import numpy as np
 import warp as wp
 
-from warp_hand.model import HandBuilder, quat_axis_angle
+from warp_hand.model import HandBuilder
+from warp_hand.rotations import quat_axis_angle
 from warp_hand.scenarios import random_targets, random_throws, reset_all
 from warp_hand.sim import HandSim
 

@@ -10,24 +10,7 @@ import warp as wp
 from warp_hand.kernels.arm import arm_fk
 
 from .asset_files import load_json
-from .model import quat_axis_angle, quat_mul
-
-
-def quat_from_matrix(R: np.ndarray) -> np.ndarray:
-    """Quaternion (x, y, z, w) of a rotation matrix."""
-    t = np.trace(R)
-    if t > 0:
-        s = math.sqrt(t + 1.0) * 2
-        return np.array([(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s])
-    i = int(np.argmax(np.diag(R)))
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k]) * 2
-    q = np.zeros(4)
-    q[i] = 0.25 * s
-    q[j] = (R[j, i] + R[i, j]) / s
-    q[k] = (R[k, i] + R[i, k]) / s
-    q[3] = (R[k, j] - R[j, k]) / s
-    return q
+from .rotations import quat_axis_angle, quat_from_matrix, quat_mul, quat_to_matrix
 
 
 @dataclass
@@ -71,15 +54,9 @@ class ArmSpec:
         p = self.shoulder_pos.copy()
         R = np.array([0.0, 0.0, 0.0, 1.0])
         for k in range(7):
-            p = p + _rotate(R, self.dof_offset[k])
+            p = p + quat_to_matrix(R) @ self.dof_offset[k]
             R = quat_mul(quat_mul(R, self.dof_pre_rot[k]), quat_axis_angle(self.dof_axis[k], q[k]))
         return p, R
-
-
-def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    from .sim import quat_to_matrix
-
-    return quat_to_matrix(q) @ v
 
 
 class ArmFK:

@@ -15,35 +15,7 @@ import warp as wp
 from .asset_files import load_json
 from .inertia import capsule_inertia_y
 from .objects import ObjectTable
-
-AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
-
-
-def quat_axis_angle(axis, angle: float) -> np.ndarray:
-    """Quaternion (x, y, z, w) of a rotation by angle [rad] about a unit axis."""
-    a = np.asarray(axis, dtype=np.float64)
-    a = a / np.linalg.norm(a)
-    s = math.sin(0.5 * angle)
-    return np.array([a[0] * s, a[1] * s, a[2] * s, math.cos(0.5 * angle)])
-
-
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array([
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-        aw * bw - ax * bx - ay * by - az * bz,
-    ])
-
-
-def quat_from_euler_zxy(rx_deg: float, ry_deg: float, rz_deg: float) -> np.ndarray:
-    """R = Rz(rz) @ Rx(rx) @ Ry(ry), the convention of assets/hand.json."""
-    qx = quat_axis_angle(AXES["x"], math.radians(rx_deg))
-    qy = quat_axis_angle(AXES["y"], math.radians(ry_deg))
-    qz = quat_axis_angle(AXES["z"], math.radians(rz_deg))
-    return quat_mul(quat_mul(qz, qx), qy)
+from .rotations import AXES, quat_from_euler_zxy
 
 
 @dataclass

@@ -9,8 +9,9 @@ import math
 import numpy as np
 import warp as wp
 
-from .model import HandModel, quat_axis_angle, quat_mul
-from .sim import HandSim, quat_to_matrix
+from .model import HandModel
+from .rotations import quat_axis_angle, quat_mul, quat_to_matrix
+from .sim import HandSim
 
 # palm centre in the wrist frame [m]: between the metacarpals, on the palm surface
 PALM_CENTRE = np.array([0.0, 0.045, 0.011])

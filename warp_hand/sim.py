@@ -19,6 +19,7 @@ from warp_hand.kernels.reset import reset_envs
 from warp_hand.kernels.wrist import process_targets, wrist_command, wrist_step
 
 from .model import HandModel
+from .rotations import quat_to_matrix
 
 
 class HandState:
@@ -217,12 +218,3 @@ class HandSim:
             I_w = R @ np.diag(m.obj_inertia.numpy()[i]) @ R.T
             e_obj[i] += 0.5 * ow[i] @ I_w @ ow[i]
         return e_hand + e_obj
-
-
-def quat_to_matrix(q) -> np.ndarray:
-    x, y, z, w = q
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
