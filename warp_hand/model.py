@@ -281,3 +281,26 @@ class HandBuilder:
 
     def finalize(self, num_envs: int, device=None) -> HandModel:
         return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device))
+
+
+def host_fk(spec: HandSpec, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Bone frames in the wrist frame for joint angles q (links,) [rad] (default: the rest pose q = 0).
+
+    Returns positions (bones, 3) [m] and quaternions (bones, 4); NumPy mirror of kernels.hand_kinematics."""
+    from .rotations import quat_axis_angle, quat_mul, quat_to_matrix
+
+    q = np.zeros(spec.num_links) if q is None else np.asarray(q, float)
+    pos = np.zeros((spec.num_bones, 3))
+    rot = np.tile([0.0, 0.0, 0.0, 1.0], (spec.num_bones, 1))
+    for start, n, root in zip(spec.chain_start, spec.chain_len, spec.chain_root_body):
+        p, R = np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0])
+        if root >= 0:
+            p, R = spec.body_fixed_pos[root].copy(), spec.body_fixed_rot[root].copy()
+            pos[root], rot[root] = p, R
+        for link in range(start, start + n):
+            p = p + quat_to_matrix(R) @ spec.link_offset[link]
+            R = quat_mul(quat_mul(R, spec.link_rest_rot[link]), quat_axis_angle(spec.link_axis[link], q[link]))
+            b = spec.link_body[link]
+            if b >= 0:
+                pos[b], rot[b] = p, R
+    return pos, rot
