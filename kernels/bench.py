@@ -30,7 +30,7 @@ def _per_env_bytes(sim) -> int:
 
 
 def bench_one(device: str, num_envs: int, substeps: int, steps: int | None, seed: int = 0,
-              profile: bool = True) -> dict:
+              profile: bool = True, soft: bool = False) -> dict:
     from warp_hand.model import HandBuilder
     from warp_hand.rotations import quat_axis_angle
     from warp_hand.scenarios import random_targets, random_throws
@@ -38,7 +38,7 @@ def bench_one(device: str, num_envs: int, substeps: int, steps: int | None, seed
 
     dev = wp.get_device(device)
     rng = np.random.default_rng(seed)
-    model = HandBuilder().finalize(num_envs, dev)
+    model = HandBuilder("soft" if soft else "skeleton").finalize(num_envs, dev)
     model.set_object_shapes(rng.integers(0, 4, num_envs))
     sim = HandSim(model, substeps=substeps)
     wrist_pos = np.tile([0.0, 1.2, 0.0], (num_envs, 1))
@@ -79,6 +79,8 @@ def bench_one(device: str, num_envs: int, substeps: int, steps: int | None, seed
            "env_substeps_per_s": num_envs * substeps * steps / elapsed,
            "real_time_factor_per_env": substeps * steps * model.params.dt / elapsed,
            "bytes_per_env": _per_env_bytes(sim)}
+    if soft:
+        row["soft_points"] = model.num_points
     if mem0 is not None:
         row["mempool_bytes_per_env"] = (wp.get_mempool_used_mem_current(dev) - mem0) // num_envs
     if profile:
@@ -120,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--substeps", type=int, default=SUBSTEPS, help="substeps per policy step (default 40)")
     p.add_argument("--steps", type=int, default=None, help="timed policy steps (default: about 1 s)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the rows as a JSON list to FILE")
+    p.add_argument("--soft", action="store_true", help="the hand with the soft muscle layer (default: skeleton)")
     p.add_argument("--no-profile", action="store_true", help="skip the per-kernel timing pass")
     a = p.parse_args(argv)
     wp.config.quiet = True
@@ -141,9 +144,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = []
     for n in envs:
-        row = bench_one(dev.alias, n, a.substeps, a.steps, profile=not a.no_profile)
+        row = bench_one(dev.alias, n, a.substeps, a.steps, profile=not a.no_profile, soft=a.soft)
         rows.append(row)
-        print(f"{row['device']:>7} {n:>6} envs: {row['env_substeps_per_s']:12.0f} env-substeps/s "
+        print(f"{row['device']:>7} {n:>6} envs{' soft' if a.soft else ''}: {row['env_substeps_per_s']:12.0f} env-substeps/s "
               f"({row['real_time_factor_per_env']:.2f}x real time per env), {row['bytes_per_env']} B/env", flush=True)
     if a.json:
         with open(a.json + ".part", "w") as f:

@@ -1,14 +1,19 @@
 """Free rigid-body step of the thrown object with linearly implicit contact, over env.
 
-Per contact i (normal n_i from the bone into the object, penetration pen_i, lever r_i from the
-object's centre of mass, bone point velocity w_i) the force on the object is
+Per contact i (normal n_i from the hand into the object, penetration pen_i, lever r_i from the
+object's centre of mass, hand-side point velocity w_i) the force on the object is
     f_i = k pen_i n_i - A_i (J_i v' - w_i),  A_i = (h k + d) n n^T + c_t (I - n n^T),
 with J_i v' = v' + omega' x r_i the object's new point velocity. This gives the 6x6 system
     (M + h sum J^T A J) v' = M v + h (sum J^T (A w + k pen n) + m g - omega x I omega),
 solved by Cholesky. The forces are then evaluated at v', clamped (fn >= 0, |ft| <= mu fn),
-stored for the bones (equal and opposite), and applied to the object explicitly, so momentum
+stored for the hand (equal and opposite), and applied to the object explicitly, so momentum
 passes between object and hand exactly. c_t is the friction damping, capped so that
 c_t |u_t| <= mu fn at the current slip speed.
+
+Bone contacts use the bone's velocity as w_i. A soft point (kernels.soft) moves under the contact
+force itself, v_p' = v_p* - h f / m_eff; putting that into f_i gives the same form with
+w_i = v_p*, A_i scaled by 1 / (1 + h a / m_eff) along each axis (a = that axis's entry of A_i) and
+k pen n scaled like the normal axis: the point's compliance in series with the contact.
 """
 import warp as wp
 
@@ -16,9 +21,9 @@ from .geometry import add_block, cholesky_solve, mat66, quat_integrate, skew, ve
 
 
 @wp.func
-def contact_matrix(n: wp.vec3, kn_h_dn: float, ct: float):
+def contact_matrix(n: wp.vec3, normal: float, tangential: float):
     nn = wp.outer(n, n)
-    return nn * kn_h_dn + (wp.identity(n=3, dtype=float) - nn) * ct
+    return nn * normal + (wp.identity(n=3, dtype=float) - nn) * tangential
 
 
 @wp.func
@@ -30,9 +35,24 @@ def friction_damping(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, m
 
 
 @wp.func
-def contact_damping(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, mu: float, ct_max: float, h: float):
-    """A_i of one contact, its friction damping capped at the current slip speed u."""
-    return contact_matrix(n, kn * h + dn, friction_damping(u, n, pen, kn, dn, mu, ct_max))
+def clamp_coulomb(f: wp.vec3, n: wp.vec3, mu: float):
+    fn = wp.max(wp.dot(f, n), 0.0)
+    ft = f - n * wp.dot(f, n)
+    ftl = wp.length(ft)
+    if ftl > mu * fn:
+        ft = ft * (mu * fn / ftl)
+    return n * fn + ft
+
+
+@wp.func
+def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
+    """A += h J^T C J with J = [I, -S(r)]: blocks [[C, -C S], [S C, -S C S]]."""
+    S = skew(r)
+    A = add_block(A, 0, 0, C * h)
+    A = add_block(A, 0, 3, -(C * S) * h)
+    A = add_block(A, 3, 0, (S * C) * h)
+    A = add_block(A, 3, 3, -(S * C * S) * h)
+    return A
 
 
 @wp.kernel
@@ -46,6 +66,8 @@ def object_step(
     dn: float,
     mu: float,
     ct_max: float,
+    soft_m_eff: float,
+    max_soft_contacts: int,
     h: float,
     # state in
     obj_pos_in: wp.array(dtype=wp.vec3),
@@ -56,8 +78,15 @@ def object_step(
     contact_normal_in: wp.array2d(dtype=wp.vec3),
     contact_pen_in: wp.array2d(dtype=float),
     contact_bone_vel_in: wp.array2d(dtype=wp.vec3),
+    soft_count_in: wp.array(dtype=int),
+    soft_list_in: wp.array2d(dtype=int),
+    soft_pos_in: wp.array2d(dtype=wp.vec3),
+    soft_normal_in: wp.array2d(dtype=wp.vec3),
+    soft_pen_in: wp.array2d(dtype=float),
+    soft_vpred_in: wp.array2d(dtype=wp.vec3),
     # out
     contact_force_out: wp.array2d(dtype=wp.vec3),
+    soft_force_out: wp.array2d(dtype=wp.vec3),
     obj_pos_out: wp.array(dtype=wp.vec3),
     obj_rot_out: wp.array(dtype=wp.quat),
     obj_vel_out: wp.array(dtype=wp.vec3),
@@ -72,6 +101,8 @@ def object_step(
     Iw = world_inertia(rot, obj_inertia[e])
     Iw_inv = world_inertia(rot, wp.cw_div(wp.vec3(1.0), obj_inertia[e]))
     gyro = wp.cross(w, Iw * w)
+    a_n = kn * h + dn
+    n_soft = wp.min(soft_count_in[e], max_soft_contacts)
 
     A = mat66()
     A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
@@ -84,16 +115,24 @@ def object_step(
             n = contact_normal_in[e, b]
             r = contact_point_in[e, b] - x
             wb = contact_bone_vel_in[e, b]
-            C = contact_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h)
-            S = skew(r)
-            # J = [I, -S]; J^T C J = [[C, -C S], [S C, -S C S]]
-            A = add_block(A, 0, 0, C * h)
-            A = add_block(A, 0, 3, -(C * S) * h)
-            A = add_block(A, 3, 0, (S * C) * h)
-            A = add_block(A, 3, 3, -(S * C * S) * h)
+            C = contact_matrix(n, a_n, friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max))
+            A = add_contact(A, C, r, h)
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
+    for k in range(n_soft):
+        i = soft_list_in[e, k]
+        pen = soft_pen_in[e, i]
+        n = soft_normal_in[e, i]
+        r = soft_pos_in[e, i] - x
+        wb = soft_vpred_in[e, i]
+        ct = friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max)
+        sn = 1.0 / (1.0 + h * a_n / soft_m_eff)
+        C = contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / soft_m_eff))
+        A = add_contact(A, C, r, h)
+        g = C * wb + n * (kn * pen * sn)
+        lin += g * h
+        ang += wp.cross(r, g) * h
     rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
     sol = cholesky_solve(A, rhs, 6)
     v1 = wp.vec3(sol[0], sol[1], sol[2])
@@ -108,17 +147,24 @@ def object_step(
             n = contact_normal_in[e, b]
             r = contact_point_in[e, b] - x
             wb = contact_bone_vel_in[e, b]
-            C = contact_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h)
-            f = n * (kn * pen) - C * (v1 + wp.cross(w1, r) - wb)
-            fn = wp.max(wp.dot(f, n), 0.0)
-            ft = f - n * wp.dot(f, n)
-            ftl = wp.length(ft)
-            if ftl > mu * fn:
-                ft = ft * (mu * fn / ftl)
-            f = n * fn + ft
+            C = contact_matrix(n, a_n, friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max))
+            f = clamp_coulomb(n * (kn * pen) - C * (v1 + wp.cross(w1, r) - wb), n, mu)
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
+    for k in range(n_soft):
+        i = soft_list_in[e, k]
+        pen = soft_pen_in[e, i]
+        n = soft_normal_in[e, i]
+        r = soft_pos_in[e, i] - x
+        wb = soft_vpred_in[e, i]
+        ct = friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max)
+        sn = 1.0 / (1.0 + h * a_n / soft_m_eff)
+        C = contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / soft_m_eff))
+        f = clamp_coulomb(n * (kn * pen * sn) - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+        force += f
+        torque += wp.cross(r, f)
+        soft_force_out[e, i] = f
     v_new = v + (force / m + gravity) * h
     w_new = w + Iw_inv * (torque - gyro) * h
     obj_vel_out[e] = v_new

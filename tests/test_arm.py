@@ -71,7 +71,7 @@ def test_hand_wrist_follows_the_arm():
 
     spec = ArmSpec.load()
     n = 3
-    model = HandBuilder().finalize(n, "cpu")
+    model = HandBuilder("skeleton").finalize(n, "cpu")
     sim = HandSim(model, substeps=16)  # 60 Hz arm step at 1 kHz physics (16 ms)
     fk = ArmFK(spec, n, "cpu")
     rng = np.random.default_rng(11)

@@ -14,7 +14,7 @@ FAR = np.array([0.0, 50.0, 0.0])  # a wrist far from the objects
 def test_free_flight_is_ballistic():
     """Four shapes in free flight: position equals the analytic parabola up to semi-implicit Euler's
     known offset g h t / 2, and exactly the discrete solution; spin about a principal axis is exact."""
-    model = HandBuilder().finalize(4, "cpu")
+    model = HandBuilder("skeleton").finalize(4, "cpu")
     model.set_object_shapes([0, 1, 2, 3])
     sim = HandSim(model, substeps=50)
     p0 = np.array([[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [2.0, 1.0, 0.0], [3.0, 1.0, 0.0]])
@@ -57,7 +57,7 @@ def drop_sphere(sim, steps):
 
 
 def test_sphere_dropped_into_palm_comes_to_rest():
-    model = HandBuilder().finalize(1, "cpu")
+    model = HandBuilder("skeleton").finalize(1, "cpu")
     sim = HandSim(model, substeps=10)
     e0 = None
     track, pen, wrist, rot = drop_sphere(sim, 1)
@@ -80,7 +80,7 @@ def test_sphere_dropped_into_palm_comes_to_rest():
 def test_fingers_hold_sphere_against_gravity_for_2s():
     """Env 0 closes the fingers on a sphere resting in the palm, then the wrist turns the fingers down
     and holds still for 2 s; env 1 does the same with the hand left open and must drop it."""
-    model = HandBuilder().finalize(2, "cpu")
+    model = HandBuilder("skeleton").finalize(2, "cpu")
     sim = HandSim(model, substeps=10)
     wrist = np.array([0.0, 1.0, 0.0])
     rot = palm_up_rotation()

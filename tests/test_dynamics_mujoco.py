@@ -38,7 +38,7 @@ def base_motion(t):
 
 
 def run_pair(pd_mode, dt_warp, dt_mj, duration, integrator="implicitfast", seed=0):
-    builder = HandBuilder()
+    builder = HandBuilder("skeleton")
     builder.params = dataclasses.replace(builder.params, pd_mode=pd_mode, dt=dt_warp)
     spec = builder.spec
     schedule = target_schedule(spec, np.random.default_rng(seed), 3)
@@ -109,7 +109,7 @@ def test_stable_pd_converges_to_fine_mujoco_reference():
 
 def test_explicit_pd_diverges_at_1ms():
     """The reason for the implicit schemes: explicit PD with the thesis gains blows up at 1 ms."""
-    builder = HandBuilder()
+    builder = HandBuilder("skeleton")
     builder.params = dataclasses.replace(builder.params, pd_mode="explicit")
     model = builder.finalize(1, "cpu")
     sim = HandSim(model, substeps=10)

@@ -19,7 +19,7 @@ TABLE_4_1 = {  # bone: (grams, cm)
 
 @pytest.fixture(scope="module")
 def spec():
-    return HandBuilder().spec
+    return HandBuilder("skeleton").spec
 
 
 def test_bones_match_table_4_1(spec):

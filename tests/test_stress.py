@@ -12,7 +12,7 @@ LIMIT_MARGIN = 0.05  # rad (2.9 degrees) beyond a joint limit, under contact; me
 
 def test_random_episodes_stay_finite_bounded_and_within_limits():
     n = 200
-    model = HandBuilder().finalize(n, "cpu")
+    model = HandBuilder("skeleton").finalize(n, "cpu")
     rng = np.random.default_rng(7)
     model.set_object_shapes(rng.integers(0, 4, n))
     sim = HandSim(model, substeps=40)  # one proactive decision (25 Hz) per step
@@ -61,7 +61,7 @@ def test_random_episodes_stay_finite_bounded_and_within_limits():
 
 def test_reset_of_a_subset_leaves_the_others_untouched():
     n = 4
-    model = HandBuilder().finalize(n, "cpu")
+    model = HandBuilder("skeleton").finalize(n, "cpu")
     rng = np.random.default_rng(0)
     sim = HandSim(model, substeps=20)
     wrist_pos = np.tile([0, 1.0, 0], (n, 1))
@@ -89,7 +89,7 @@ def test_reset_of_a_subset_leaves_the_others_untouched():
 def test_bang_bang_targets_at_the_limits_are_stable_at_1ms():
     """Targets jumping between the joint limits every 40 ms for 2 s with the thesis gains at dt = 1 ms:
     finite, within the limits (the PD never overshoots: it is overdamped) and settled at each end."""
-    model = HandBuilder().finalize(2, "cpu")
+    model = HandBuilder("skeleton").finalize(2, "cpu")
     assert model.params.dt == 1e-3
     sim = HandSim(model, substeps=40)
     reset_all(sim, np.zeros(model.num_links), [0, 1.0, 0], [0, 0, 0, 1.0], [0, 50.0, 0], [0, 0, 0])

@@ -169,6 +169,38 @@ def load_hand_spec(doc: dict | None = None) -> HandSpec:
     )
 
 
+@dataclass
+class SoftSpec:
+    """The muscle layer of assets/muscles.npz: one point mass per vertex, skinned to two bones."""
+
+    rest: np.ndarray  # (points, 3) rest positions in the wrist frame at q = 0 [m]
+    faces: np.ndarray  # (faces, 3) triangles of the closed muscle meshes
+    bones: np.ndarray  # (points, 2) skinning bones
+    weights: np.ndarray  # (points, 2) skinning weights, summing to 1
+    local: np.ndarray  # (points, 2, 3) the rest position in each skinning bone's frame [m]
+    mesh_of_point: np.ndarray  # (points,) index into names
+    names: list[str]
+
+    @property
+    def num_points(self) -> int:
+        return len(self.rest)
+
+    @classmethod
+    def load(cls, spec: HandSpec, path=None) -> "SoftSpec":
+        from .asset_files import asset_path
+        from .rotations import quat_to_matrix
+
+        d = np.load(path or asset_path("muscles.npz"))
+        rest, bones, weights = d["rest"], d["bones"], d["weights"]
+        if bones.max() >= spec.num_bones or not np.allclose(weights.sum(1), 1.0):
+            raise ValueError("muscles.npz does not fit hand.json (bone index or weights); rebuild it with "
+                             "python assets/build_muscles.py")
+        pos, rot = host_fk(spec)
+        R = np.stack([quat_to_matrix(r) for r in rot])
+        local = np.einsum("pkji,pkj->pki", R[bones], rest[:, None, :] - pos[bones])
+        return cls(rest, d["faces"], bones, weights, local, d["mesh_of_vertex"], [str(n) for n in d["names"]])
+
+
 PD_MODES = {"explicit": 0, "implicit_damping": 1, "implicit": 2}
 
 
@@ -185,6 +217,11 @@ class SimParams:
     contact_damping: float
     friction: float
     tangential_damping: float
+    soft_kp: float
+    soft_kd: float
+    point_mass: float
+    point_radius: float
+    max_soft_contacts: int
 
     @classmethod
     def load(cls, doc: dict | None = None) -> SimParams:
@@ -194,7 +231,10 @@ class SimParams:
                 limit_k_per_kp=float(doc["joint_limit"]["stiffness_per_kp"]),
                 limit_d_per_kd=float(doc["joint_limit"]["damping_per_kd"]),
                 contact_stiffness=float(c["stiffness"]), contact_damping=float(c["damping"]),
-                friction=float(c["friction"]), tangential_damping=float(c["tangential_damping"]))
+                friction=float(c["friction"]), tangential_damping=float(c["tangential_damping"]),
+                soft_kp=float(doc["soft"]["kp"]), soft_kd=float(doc["soft"]["kd"]),
+                point_mass=float(doc["soft"]["point_mass"]), point_radius=float(doc["soft"]["point_radius"]),
+                max_soft_contacts=int(doc["soft"]["max_contacts_per_env"]))
         p.validate()
         return p
 
@@ -203,6 +243,13 @@ class SimParams:
             raise ValueError(f"pd_mode must be one of {sorted(PD_MODES)}, not {self.pd_mode!r}")
         if not self.dt > 0.0:
             raise ValueError(f"dt must be positive, not {self.dt}")
+        if self.point_mass <= 0.0 or self.max_soft_contacts < 1:
+            raise ValueError("soft.point_mass must be positive and soft.max_contacts_per_env at least 1")
+
+    @property
+    def soft_m_eff(self) -> float:
+        """A soft point's implicit mass m + h kd + h^2 kp [kg]."""
+        return self.point_mass + self.dt * self.soft_kd + self.dt**2 * self.soft_kp
 
 
 class HandModel:
@@ -212,7 +259,8 @@ class HandModel:
     obj_inertia [kg m^2, body-frame diagonal]; the environments rewrite them at reset.
     """
 
-    def __init__(self, spec: HandSpec, params: SimParams, objects: ObjectTable, num_envs: int, device):
+    def __init__(self, spec: HandSpec, params: SimParams, objects: ObjectTable, num_envs: int, device,
+                 soft: SoftSpec | None = None):
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
         self.spec = spec
@@ -256,6 +304,19 @@ class HandModel:
                                     device=device)
         self.gravity = wp.vec3(*params.gravity)
         self.pd_mode = PD_MODES[params.pd_mode]
+        # soft layer (empty arrays for the skeleton-only hand: the same code path with no points)
+        self.soft = soft
+        self.num_points = soft.num_points if soft is not None else 0
+        if soft is not None:
+            self.point_bone0 = arr(soft.bones[:, 0], int)
+            self.point_bone1 = arr(soft.bones[:, 1], int)
+            self.point_weight1 = arr(soft.weights[:, 1], float)
+            self.point_local0 = arr(soft.local[:, 0], wp.vec3)
+            self.point_local1 = arr(soft.local[:, 1], wp.vec3)
+        else:
+            self.point_bone0 = self.point_bone1 = wp.zeros(0, dtype=int, device=device)
+            self.point_weight1 = wp.zeros(0, dtype=float, device=device)
+            self.point_local0 = self.point_local1 = wp.zeros(0, dtype=wp.vec3, device=device)
 
     def set_object_shapes(self, shape_ids) -> None:
         """Set each env's object shape from an int array of shape (num_envs,) (host or device)."""
@@ -272,15 +333,22 @@ class HandModel:
 
 
 class HandBuilder:
-    """Reads the model files and builds a HandModel for num_envs envs on a device."""
+    """Reads the model files and builds a HandModel for num_envs envs on a device.
 
-    def __init__(self, hand: dict | None = None, sim: dict | None = None, objects: dict | None = None):
-        self.spec = load_hand_spec(hand)
+    hand="soft" (the thesis's model, Section 4.1) adds the muscle layer of assets/muscles.npz;
+    hand="skeleton" is the bones alone (the comparison of Section 6.5), through the same kernels."""
+
+    def __init__(self, hand: str = "soft", sim: dict | None = None, objects: dict | None = None,
+                 hand_doc: dict | None = None):
+        if hand not in ("soft", "skeleton"):
+            raise ValueError(f"hand must be 'soft' or 'skeleton', not {hand!r}")
+        self.spec = load_hand_spec(hand_doc)
         self.params = SimParams.load(sim)
         self.objects = ObjectTable.load(objects)
+        self.soft = SoftSpec.load(self.spec) if hand == "soft" else None
 
     def finalize(self, num_envs: int, device=None) -> HandModel:
-        return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device))
+        return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device), self.soft)
 
 
 def host_fk(spec: HandSpec, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:

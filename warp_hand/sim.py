@@ -16,6 +16,7 @@ from warp_hand.kernels.hand_dynamics import hand_dynamics
 from warp_hand.kernels.hand_kinematics import hand_kinematics
 from warp_hand.kernels.object_body import object_step
 from warp_hand.kernels.reset import reset_envs
+from warp_hand.kernels.soft import soft_integrate, soft_predict, soft_reset
 from warp_hand.kernels.wrist import process_targets, wrist_command, wrist_step
 
 from .model import HandModel
@@ -28,6 +29,7 @@ class HandState:
     q, qd: joint angles [rad] and rates [rad/s], (env, links), relative to the wrist.
     wrist_pos [m], wrist_rot (quat xyzw), wrist_vel [m/s], wrist_omega [rad/s], (env,).
     obj_pos [m], obj_rot, obj_vel [m/s] (centre of mass), obj_omega [rad/s], (env,), world frame.
+    soft_pos [m], soft_vel [m/s]: the soft layer's point masses, (env, points), world frame.
     """
 
     def __init__(self, model: HandModel):
@@ -42,9 +44,11 @@ class HandState:
         self.obj_rot = wp.array(np.tile([0, 0, 0, 1.0], (n, 1)).astype(np.float32), dtype=wp.quat, device=d)
         self.obj_vel = wp.zeros(n, dtype=wp.vec3, device=d)
         self.obj_omega = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.soft_pos = wp.zeros((n, model.num_points), dtype=wp.vec3, device=d)
+        self.soft_vel = wp.zeros((n, model.num_points), dtype=wp.vec3, device=d)
 
     FIELDS = ("q", "qd", "wrist_pos", "wrist_rot", "wrist_vel", "wrist_omega",
-              "obj_pos", "obj_rot", "obj_vel", "obj_omega")
+              "obj_pos", "obj_rot", "obj_vel", "obj_omega", "soft_pos", "soft_vel")
 
     def assign(self, other: HandState) -> None:
         for name in self.FIELDS:
@@ -85,6 +89,14 @@ class Derived:
         self.contact_pen = wp.zeros((n, nb), dtype=float, device=d)
         self.contact_bone_vel = wp.zeros((n, nb), dtype=wp.vec3, device=d)
         self.contact_force = wp.zeros((n, nb), dtype=wp.vec3, device=d)  # on the object [N]
+        npt = model.num_points
+        self.soft_rest = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # skinned rest positions [m]
+        self.soft_vpred = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # velocity without contact [m/s]
+        self.soft_normal = wp.zeros((n, npt), dtype=wp.vec3, device=d)
+        self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
+        self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # of the point on the object [N]
+        self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
+        self.soft_list = wp.zeros((n, model.params.max_soft_contacts), dtype=int, device=d)
 
 
 class HandSim:
@@ -133,12 +145,26 @@ class HandSim:
                      inputs=[m.body_length, m.body_radius, m.obj_shape, m.obj_size, d.body_pos, d.body_rot,
                              d.body_com, d.body_vel, d.body_omega, s0.obj_pos, s0.obj_rot],
                      outputs=[d.contact_point, d.contact_normal, d.contact_pen, d.contact_bone_vel])
+        if m.num_points:
+            d.soft_count.zero_()
+            self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
+                         inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
+                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h,
+                                 p.max_soft_contacts, m.obj_shape, m.obj_size, d.body_pos, d.body_rot, d.body_com,
+                                 d.body_vel, d.body_omega, s0.soft_pos, s0.soft_vel, s0.obj_pos, s0.obj_rot],
+                         outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force, d.soft_count,
+                                  d.soft_list])
         self._launch("object", object_step, m.num_envs,
                      inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
-                             p.contact_damping, p.friction, p.tangential_damping, h, s0.obj_pos, s0.obj_rot,
-                             s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal, d.contact_pen,
-                             d.contact_bone_vel],
-                     outputs=[d.contact_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
+                             p.contact_damping, p.friction, p.tangential_damping, p.soft_m_eff, p.max_soft_contacts,
+                             h, s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
+                             d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_list, s0.soft_pos,
+                             d.soft_normal, d.soft_pen, d.soft_vpred],
+                     outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
+        if m.num_points:
+            self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),
+                         inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, s0.soft_pos, d.soft_vpred, d.soft_force],
+                         outputs=[s1.soft_pos, s1.soft_vel])
         self._launch("dynamics", hand_dynamics, (m.num_envs, m.num_chains),
                      inputs=[m.chain_start, m.chain_len, m.link_body, m.link_kp, m.link_kd, m.link_qmin,
                              m.link_qmax, p.limit_k_per_kp, p.limit_d_per_kd, m.body_mass, m.gravity, m.pd_mode, h,
@@ -194,6 +220,12 @@ class HandSim:
                      inputs=[mask, q, wrist_pos, wrist_rot, obj_pos, obj_rot, obj_vel, obj_omega],
                      outputs=[s.q, s.qd, c.q_target, s.wrist_pos, s.wrist_rot, s.wrist_vel, s.wrist_omega,
                               c.wrist_vel_cmd, c.wrist_omega_cmd, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega])
+        if m.num_points:  # the points start at rest on the reset bones
+            self.kinematics(s)
+            self._launch("soft_reset", soft_reset, (m.num_envs, m.num_points),
+                         inputs=[mask, m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
+                                 self.derived.body_pos, self.derived.body_rot],
+                         outputs=[s.soft_pos, s.soft_vel])
 
     # --- host-side diagnostics (not for the hot path) --------------------------------------------
     def energy(self) -> np.ndarray:
@@ -217,4 +249,10 @@ class HandSim:
             R = quat_to_matrix(rot[i])
             I_w = R @ np.diag(m.obj_inertia.numpy()[i]) @ R.T
             e_obj[i] += 0.5 * ow[i] @ I_w @ ow[i]
+        if m.num_points:
+            pm = m.params.point_mass
+            x, v, rest = s.soft_pos.numpy(), s.soft_vel.numpy(), self.derived.soft_rest.numpy()
+            e_hand += (0.5 * pm * (v**2).sum(-1) - pm * (x @ g)).sum(-1)
+            # spring energy toward the rest positions skinned in the last substep
+            e_hand += 0.5 * m.params.soft_kp * ((x - rest) ** 2).sum(-1).sum(-1)
         return e_hand + e_obj

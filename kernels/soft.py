@@ -1,0 +1,122 @@
+"""The soft muscle layer: point masses on PD springs toward skinned rest positions, over (env, point).
+
+Each point (1 g) is pulled toward its rest position x_r (linear blend of at most two bones) by
+f = kp (x_r - x) + kd (v_r - v) + m g. The spring and damper are implicit, so without contact
+    v* = (m v + h kp (x_r - x) + h kd v_r + h m g) / m_eff,   m_eff = m + h kd + h^2 kp,
+and a contact force f on the object (-f on the point) gives v' = v* - h f / m_eff. The object's
+implicit solve (kernels.object_body) folds this compliance into each point contact, so the force
+is the same on both sides and stable for any contact stiffness. Points overlapping the object are
+listed per env (soft_count, soft_list) for that solve.
+"""
+import warp as wp
+
+from .geometry import shape_sdf, shape_sdf_grad
+
+
+@wp.kernel
+def soft_predict(
+    # model
+    point_bone0: wp.array(dtype=int),
+    point_bone1: wp.array(dtype=int),
+    point_weight1: wp.array(dtype=float),
+    point_local0: wp.array(dtype=wp.vec3),
+    point_local1: wp.array(dtype=wp.vec3),
+    point_radius: float,
+    point_mass: float,
+    kp: float,
+    kd: float,
+    gravity: wp.vec3,
+    h: float,
+    max_contacts: int,
+    obj_shape: wp.array(dtype=int),
+    obj_size: wp.array(dtype=wp.vec3),
+    # state in
+    body_pos_in: wp.array2d(dtype=wp.vec3),
+    body_rot_in: wp.array2d(dtype=wp.quat),
+    body_com_in: wp.array2d(dtype=wp.vec3),
+    body_vel_in: wp.array2d(dtype=wp.vec3),
+    body_omega_in: wp.array2d(dtype=wp.vec3),
+    soft_pos_in: wp.array2d(dtype=wp.vec3),
+    soft_vel_in: wp.array2d(dtype=wp.vec3),
+    obj_pos_in: wp.array(dtype=wp.vec3),
+    obj_rot_in: wp.array(dtype=wp.quat),
+    # out
+    soft_rest_out: wp.array2d(dtype=wp.vec3),
+    soft_vpred_out: wp.array2d(dtype=wp.vec3),
+    soft_normal_out: wp.array2d(dtype=wp.vec3),
+    soft_pen_out: wp.array2d(dtype=float),
+    soft_force_out: wp.array2d(dtype=wp.vec3),
+    soft_count_out: wp.array(dtype=int),
+    soft_list_out: wp.array2d(dtype=int),
+):
+    e, i = wp.tid()
+    b0 = point_bone0[i]
+    b1 = point_bone1[i]
+    w1 = point_weight1[i]
+    x0 = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
+    x1 = body_pos_in[e, b1] + wp.quat_rotate(body_rot_in[e, b1], point_local1[i])
+    v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
+    v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
+    xr = x0 * (1.0 - w1) + x1 * w1
+    vr = v0 * (1.0 - w1) + v1 * w1
+    x = soft_pos_in[e, i]
+    v = soft_vel_in[e, i]
+    m_eff = point_mass + h * kd + h * h * kp
+    soft_rest_out[e, i] = xr
+    soft_vpred_out[e, i] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
+    soft_force_out[e, i] = wp.vec3()
+    oq = obj_rot_in[e]
+    xl = wp.quat_rotate(wp.quat_inverse(oq), x - obj_pos_in[e])
+    pen = point_radius - shape_sdf(obj_shape[e], obj_size[e], xl)
+    soft_pen_out[e, i] = wp.max(pen, 0.0)
+    if pen > 0.0:
+        soft_normal_out[e, i] = -wp.quat_rotate(oq, shape_sdf_grad(obj_shape[e], obj_size[e], xl))
+        slot = wp.atomic_add(soft_count_out, e, 1)
+        if slot < max_contacts:
+            soft_list_out[e, slot] = i
+
+
+@wp.kernel
+def soft_integrate(
+    point_mass: float,
+    kp: float,
+    kd: float,
+    h: float,
+    soft_pos_in: wp.array2d(dtype=wp.vec3),
+    soft_vpred_in: wp.array2d(dtype=wp.vec3),
+    soft_force_in: wp.array2d(dtype=wp.vec3),
+    soft_pos_out: wp.array2d(dtype=wp.vec3),
+    soft_vel_out: wp.array2d(dtype=wp.vec3),
+):
+    """soft_force_in: force of each point on the object [N] (zero where no contact)."""
+    e, i = wp.tid()
+    m_eff = point_mass + h * kd + h * h * kp
+    v = soft_vpred_in[e, i] - soft_force_in[e, i] * (h / m_eff)
+    soft_vel_out[e, i] = v
+    soft_pos_out[e, i] = soft_pos_in[e, i] + v * h
+
+
+@wp.kernel
+def soft_reset(
+    mask: wp.array(dtype=int),
+    point_bone0: wp.array(dtype=int),
+    point_bone1: wp.array(dtype=int),
+    point_weight1: wp.array(dtype=float),
+    point_local0: wp.array(dtype=wp.vec3),
+    point_local1: wp.array(dtype=wp.vec3),
+    body_pos_in: wp.array2d(dtype=wp.vec3),
+    body_rot_in: wp.array2d(dtype=wp.quat),
+    soft_pos_out: wp.array2d(dtype=wp.vec3),
+    soft_vel_out: wp.array2d(dtype=wp.vec3),
+):
+    """Put the points of the masked envs at rest on their (already reset) bones."""
+    e, i = wp.tid()
+    if mask[e] == 0:
+        return
+    b0 = point_bone0[i]
+    b1 = point_bone1[i]
+    w1 = point_weight1[i]
+    x0 = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
+    x1 = body_pos_in[e, b1] + wp.quat_rotate(body_rot_in[e, b1], point_local1[i])
+    soft_pos_out[e, i] = x0 * (1.0 - w1) + x1 * w1
+    soft_vel_out[e, i] = wp.vec3()
