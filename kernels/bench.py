@@ -146,7 +146,8 @@ def main(argv: list[str] | None = None) -> int:
     for n in envs:
         row = bench_one(dev.alias, n, a.substeps, a.steps, profile=not a.no_profile, soft=a.soft)
         rows.append(row)
-        print(f"{row['device']:>7} {n:>6} envs{' soft' if a.soft else ''}: {row['env_substeps_per_s']:12.0f} env-substeps/s "
+        label = f"{n:>6} envs" + (" soft" if a.soft else "")
+        print(f"{row['device']:>7} {label}: {row['env_substeps_per_s']:12.0f} env-substeps/s "
               f"({row['real_time_factor_per_env']:.2f}x real time per env), {row['bytes_per_env']} B/env", flush=True)
     if a.json:
         with open(a.json + ".part", "w") as f:

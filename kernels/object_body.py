@@ -6,9 +6,9 @@ object's centre of mass, hand-side point velocity w_i) the force on the object i
 with J_i v' = v' + omega' x r_i the object's new point velocity. This gives the 6x6 system
     (M + h sum J^T A J) v' = M v + h (sum J^T (A w + k pen n) + m g - omega x I omega),
 solved by Cholesky. The forces are then evaluated at v', clamped (fn >= 0, |ft| <= mu fn),
-stored for the hand (equal and opposite), and applied to the object explicitly, so momentum
-passes between object and hand exactly. c_t is the friction damping, capped so that
-c_t |u_t| <= mu fn at the current slip speed.
+stored for the hand (equal and opposite), and applied with the external push obj_force to the
+object explicitly, so momentum passes between object and hand exactly. c_t is the friction
+damping, capped so that c_t |u_t| <= mu fn at the current slip speed.
 
 Bone contacts use the bone's velocity as w_i. A soft point (kernels.soft) moves under the contact
 force itself, v_p' = v_p* - h f / m_eff; putting that into f_i gives the same form with
@@ -84,6 +84,8 @@ def object_step(
     soft_normal_in: wp.array2d(dtype=wp.vec3),
     soft_pen_in: wp.array2d(dtype=float),
     soft_vpred_in: wp.array2d(dtype=wp.vec3),
+    # control
+    obj_force: wp.array(dtype=wp.vec3),
     # out
     contact_force_out: wp.array2d(dtype=wp.vec3),
     soft_force_out: wp.array2d(dtype=wp.vec3),
@@ -107,7 +109,8 @@ def object_step(
     A = mat66()
     A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
     A = add_block(A, 3, 3, Iw)
-    lin = v * m + (gravity * m) * h
+    f_ext = obj_force[e]
+    lin = v * m + (gravity * m + f_ext) * h
     ang = Iw * w - gyro * h
     for b in range(num_bones):
         pen = contact_pen_in[e, b]
@@ -165,7 +168,7 @@ def object_step(
         force += f
         torque += wp.cross(r, f)
         soft_force_out[e, i] = f
-    v_new = v + (force / m + gravity) * h
+    v_new = v + ((force + f_ext) / m + gravity) * h
     w_new = w + Iw_inv * (torque - gyro) * h
     obj_vel_out[e] = v_new
     obj_omega_out[e] = w_new

@@ -186,7 +186,7 @@ class SoftSpec:
         return len(self.rest)
 
     @classmethod
-    def load(cls, spec: HandSpec, path=None) -> "SoftSpec":
+    def load(cls, spec: HandSpec, path=None) -> SoftSpec:
         from .asset_files import asset_path
         from .rotations import quat_to_matrix
 

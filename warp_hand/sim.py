@@ -60,6 +60,7 @@ class HandControl:
 
     q_target: PD targets [rad], (env, links); DIP entries are overwritten by 2/3 of PIP.
     wrist_vel_cmd [m/s], wrist_omega_cmd [rad/s], (env,): the kinematic wrist's motion.
+    obj_force [N], (env,): an external push on the object's centre of mass (zero unless a scenario presses).
     """
 
     def __init__(self, model: HandModel):
@@ -67,6 +68,7 @@ class HandControl:
         self.q_target = wp.zeros((n, nl), dtype=float, device=d)
         self.wrist_vel_cmd = wp.zeros(n, dtype=wp.vec3, device=d)
         self.wrist_omega_cmd = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.obj_force = wp.zeros(n, dtype=wp.vec3, device=d)
 
 
 class Derived:
@@ -159,7 +161,7 @@ class HandSim:
                              p.contact_damping, p.friction, p.tangential_damping, p.soft_m_eff, p.max_soft_contacts,
                              h, s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
                              d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_list, s0.soft_pos,
-                             d.soft_normal, d.soft_pen, d.soft_vpred],
+                             d.soft_normal, d.soft_pen, d.soft_vpred, c.obj_force],
                      outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
         if m.num_points:
             self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),

@@ -1,0 +1,193 @@
+"""The soft muscle layer: meshes, skinning, local deformation, a press that settles where the springs
+predict, a softer rebound than the skeleton's, and no energy gain."""
+import math
+
+import numpy as np
+import pytest
+import trimesh
+import warp as wp
+
+from warp_hand.model import HandBuilder, host_fk
+from warp_hand.rotations import quat_axis_angle, quat_to_matrix
+from warp_hand.scenarios import reset_all
+from warp_hand.sim import HandSim
+
+PALM_UP = quat_axis_angle([1, 0, 0], -math.pi / 2)
+WRIST = np.array([0.0, 1.0, 0.0])
+FAR_AWAY = [5.0, 5.0, 5.0]
+
+
+def test_muscle_meshes_are_closed_and_skinned():
+    soft = HandBuilder("soft").soft
+    assert soft.num_points == 1424
+    names = soft.names
+    assert sum(n.startswith("lumbricale_") for n in names) == 4 and "thenar" in names
+    assert sum(n.startswith("pad_") for n in names) == 14
+    for k, name in enumerate(names):
+        verts = np.nonzero(soft.mesh_of_point == k)[0]
+        faces = soft.faces[np.isin(soft.faces, verts).all(1)]
+        assert len(faces) > 0
+        mesh = trimesh.Trimesh(soft.rest, faces, process=False)
+        mesh.remove_unreferenced_vertices()
+        assert mesh.is_watertight and mesh.volume > 0, name
+    assert np.allclose(soft.weights.sum(1), 1.0)
+    # a lumbricale blends from its metacarpal (attachment end) to the proximal phalanx
+    spec = HandBuilder("skeleton").spec
+    k = names.index("lumbricale_index")
+    bones = soft.bones[soft.mesh_of_point == k]
+    assert set(bones[:, 0]) == {spec.bone_names.index("Index1")}
+    assert set(bones[:, 1]) == {spec.bone_names.index("Index2")}
+    w1 = soft.weights[soft.mesh_of_point == k, 1]
+    assert w1.min() == 0.0 and w1.max() == 1.0
+
+
+def test_rest_positions_follow_the_bones_by_linear_blend_skinning():
+    model = HandBuilder("soft").finalize(1, "cpu")
+    sim = HandSim(model, substeps=1)  # the rest positions are skinned from the state at the step's start
+    spec, soft = model.spec, model.soft
+    q = np.zeros(model.num_links)
+    q[spec.link_index("IndexMCP.x")] = math.radians(60)
+    q[spec.link_index("TMC.x")] = math.radians(30)
+    reset_all(sim, q, [0, 0, 0], [0, 0, 0, 1.0], FAR_AWAY, [0, 0, 0])
+    sim.step()
+    pos, rot = host_fk(spec, q)
+    R = np.stack([quat_to_matrix(r) for r in rot])
+    ref = sum(soft.weights[:, j, None] * (pos[soft.bones[:, j]] + np.einsum("pij,pj->pi", R[soft.bones[:, j]],
+                                                                            soft.local[:, j])) for j in range(2))
+    assert np.abs(sim.derived.soft_rest.numpy()[0] - ref).max() < 1e-5
+    # the lumbricale curves: its distal end moved with the flexed phalanx, its attachment end did not
+    k = soft.names.index("lumbricale_index")
+    sel = soft.mesh_of_point == k
+    moved = np.linalg.norm(ref[sel] - soft.rest[sel], axis=1)
+    w1 = soft.weights[sel, 1]
+    assert moved[w1 == 0].max() < 1e-9 and moved[w1 == 1].min() > 0.005
+
+
+def settle(sim, steps=20):
+    reset_all(sim, np.zeros(sim.model.num_links), WRIST, PALM_UP, FAR_AWAY, [0, 0, 0])
+    for _ in range(steps):
+        sim.step()
+    return sim.state.soft_pos.numpy()[0].copy()
+
+
+def test_press_settles_where_the_springs_predict_and_deforms_locally():
+    """A cube pressed onto the palm's lumbricales with 1 N (plus its weight). The prediction from the
+    rest geometry alone: each point under the face is pushed down by its overlap s_i and resists with
+    kp s_i; the face height z0 and tilt (a, b) solve force and torque balance (a linear system per
+    active set). Measured: depth 1.46 mm vs 1.32 mm predicted, tilt 4.0 vs 3.7 degrees; the rest of the
+    gap is the points' sideways give (0.4 mm) and the cube's drift (1.8 mm), which the prediction omits."""
+    model = HandBuilder("soft").finalize(1, "cpu")
+    model.set_object_shapes([1])
+    sim = HandSim(model, substeps=10)
+    settled = settle(sim)
+    Rw = quat_to_matrix(PALM_UP)
+    n = Rw[:, 2]
+    H = model.objects.by_name("cube").size[0]
+    rp, kp = model.params.point_radius, model.params.soft_kp
+    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    rel = settled - spot
+    hgt = rel @ n
+    X, Y = rel @ Rw[:, 0], rel @ Rw[:, 1]
+    under = (np.abs(X) < H) & (np.abs(Y) < H)
+    z_touch = (hgt[under] + rp).max()
+    c0 = spot + n * (z_touch + H + 1e-4)
+    F = 1.0
+    load = F + model.obj_mass.numpy()[0] * 9.81
+    Xu, Yu, Hu = X[under], Y[under], hgt[under] + rp
+    z0, a, b = z_touch - 1e-3, 0.0, 0.0
+    for _ in range(50):
+        act = (Hu - (z0 + a * Xu + b * Yu) > 0).astype(float)
+        A = np.array([[act.sum(), (act * Xu).sum(), (act * Yu).sum()],
+                      [(act * Xu).sum(), (act * Xu * Xu).sum(), (act * Xu * Yu).sum()],
+                      [(act * Yu).sum(), (act * Xu * Yu).sum(), (act * Yu * Yu).sum()]])
+        rhs = np.array([(act * Hu).sum() - load / kp, (act * Hu * Xu).sum(), (act * Hu * Yu).sum()])
+        z_new, a, b = np.linalg.solve(A, rhs)
+        done = abs(z_new - z0) < 1e-10
+        z0 = z_new
+        if done:
+            break
+    pred_depth = z_touch - z0
+    pred_tilt = math.degrees(math.atan(math.hypot(a, b)))
+
+    reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, c0, [0, 0, 0], obj_rot=PALM_UP)
+    sim.state.soft_pos.assign(settled[None])
+    sim.control.obj_force.assign((-n * F)[None].astype(np.float32))
+    for _ in range(150):  # 1.5 s
+        sim.step()
+    Rc = quat_to_matrix(sim.state.obj_rot.numpy()[0])
+    face = sim.state.obj_pos.numpy()[0] - Rc[:, 2] * H
+    depth = z_touch - (face - spot) @ n
+    tilt = math.degrees(math.acos(min(1.0, Rc[:, 2] @ n)))
+    assert np.linalg.norm(sim.state.obj_vel.numpy()[0]) < 1e-3  # settled
+    assert not (sim.derived.contact_pen.numpy()[0] > 0).any()  # held by the soft layer alone
+    assert depth == pytest.approx(pred_depth, rel=0.15), (depth, pred_depth)
+    assert abs(tilt - pred_tilt) < 1.0
+    # force balance on the points: springs + their weight = the load the cube puts on them
+    x, rest = sim.state.soft_pos.numpy()[0], sim.derived.soft_rest.numpy()[0]
+    weight = model.num_points * model.params.point_mass * np.array(model.params.gravity)
+    assert np.allclose((kp * (rest - x)).sum(0) + weight, n * load, atol=0.02)
+    # local: points more than 3 cm from the pressed face stay within 0.1 mm of where they had settled
+    rel_now = x - face
+    lateral = np.abs(np.stack([rel_now @ Rc[:, 0], rel_now @ Rc[:, 1]], 1))
+    off_face = np.linalg.norm(np.clip(lateral - H, 0, None), axis=1)
+    dist = np.hypot(off_face, rel_now @ Rc[:, 2])
+    far = dist > 0.03
+    assert far.sum() > 300
+    assert np.linalg.norm(x[far] - settled[far], axis=1).max() < 1e-4
+    assert np.linalg.norm(x - settled, axis=1).max() > 1e-3  # but the pressed points moved by millimetres
+
+
+def rebound_speed(hand: str) -> float:
+    model = HandBuilder(hand).finalize(1, "cpu")
+    sim = HandSim(model, substeps=1)
+    Rw = quat_to_matrix(PALM_UP)
+    n = Rw[:, 2]
+    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, spot + n * 0.10, -n * 2.0)
+    touched, best = False, 0.0
+    for _ in range(150):
+        sim.step()
+        if (sim.derived.contact_pen.numpy()[0] > 0).any() or (model.num_points and sim.derived.soft_count.numpy()[0]):
+            touched = True
+        if touched:
+            best = max(best, float(sim.state.obj_vel.numpy()[0] @ n))
+    assert touched
+    return best
+
+
+def test_sphere_rebounds_slower_from_the_soft_hand():
+    """A sphere thrown at 2 m/s onto the flat palm: measured rebound 0.38 m/s (skeleton), 0.14 m/s (soft)."""
+    skeleton, soft = rebound_speed("skeleton"), rebound_speed("soft")
+    assert skeleton > 0.1
+    assert soft < 0.6 * skeleton, (soft, skeleton)
+
+
+def test_energy_does_not_grow_when_a_sphere_lands_on_the_soft_palm():
+    model = HandBuilder("soft").finalize(1, "cpu")
+    sim = HandSim(model, substeps=5)
+    settle(sim)
+    Rw = quat_to_matrix(PALM_UP)
+    n = Rw[:, 2]
+    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, spot + n * 0.08, -n * 1.0)
+    sim.step()
+    energies = [sim.energy()[0]]
+    for _ in range(100):  # 0.5 s: impact, rolling, cushioning
+        sim.step()
+        energies.append(sim.energy()[0])
+    energies = np.array(energies)
+    assert np.isfinite(energies).all()
+    assert energies.max() < energies[0] + 2e-3, f"energy rose by {energies.max() - energies[0]:.4f} J"
+    assert energies[-1] < energies[0] - 0.01  # the impact dissipated energy
+
+
+def test_skeleton_hand_is_the_same_code_path_without_points():
+    model = HandBuilder("skeleton").finalize(2, "cpu")
+    assert model.num_points == 0
+    sim = HandSim(model, substeps=3)
+    assert sim.state.soft_pos.shape == (2, 0)
+    sim.step()
+    assert np.isfinite(sim.state.q.numpy()).all()
+    with pytest.raises(ValueError):
+        HandBuilder("jelly")
+    wp.synchronize()
