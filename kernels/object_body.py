@@ -66,8 +66,8 @@ def object_step(
     dn: float,
     mu: float,
     ct_max: float,
+    num_points: int,
     soft_m_eff: float,
-    max_soft_contacts: int,
     h: float,
     # state in
     obj_pos_in: wp.array(dtype=wp.vec3),
@@ -79,7 +79,6 @@ def object_step(
     contact_pen_in: wp.array2d(dtype=float),
     contact_bone_vel_in: wp.array2d(dtype=wp.vec3),
     soft_count_in: wp.array(dtype=int),
-    soft_list_in: wp.array2d(dtype=int),
     soft_pos_in: wp.array2d(dtype=wp.vec3),
     soft_normal_in: wp.array2d(dtype=wp.vec3),
     soft_pen_in: wp.array2d(dtype=float),
@@ -104,7 +103,9 @@ def object_step(
     Iw_inv = world_inertia(rot, wp.cw_div(wp.vec3(1.0), obj_inertia[e]))
     gyro = wp.cross(w, Iw * w)
     a_n = kn * h + dn
-    n_soft = wp.min(soft_count_in[e], max_soft_contacts)
+    n_soft = num_points
+    if soft_count_in[e] == 0:
+        n_soft = 0
 
     A = mat66()
     A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
@@ -123,9 +124,10 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    for k in range(n_soft):
-        i = soft_list_in[e, k]
+    for i in range(n_soft):
         pen = soft_pen_in[e, i]
+        if pen <= 0.0:
+            continue
         n = soft_normal_in[e, i]
         r = soft_pos_in[e, i] - x
         wb = soft_vpred_in[e, i]
@@ -155,9 +157,10 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    for k in range(n_soft):
-        i = soft_list_in[e, k]
+    for i in range(n_soft):
         pen = soft_pen_in[e, i]
+        if pen <= 0.0:
+            continue
         n = soft_normal_in[e, i]
         r = soft_pos_in[e, i] - x
         wb = soft_vpred_in[e, i]

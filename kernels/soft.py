@@ -5,8 +5,9 @@ f = kp (x_r - x) + kd (v_r - v) + m g. The spring and damper are implicit, so wi
     v* = (m v + h kp (x_r - x) + h kd v_r + h m g) / m_eff,   m_eff = m + h kd + h^2 kp,
 and a contact force f on the object (-f on the point) gives v' = v* - h f / m_eff. The object's
 implicit solve (kernels.object_body) folds this compliance into each point contact, so the force
-is the same on both sides and stable for any contact stiffness. Points overlapping the object are
-listed per env (soft_count, soft_list) for that solve.
+is the same on both sides and stable for any contact stiffness. soft_count counts the points that
+overlap the object in each env, so that the solve skips the points of envs with none (the loop
+over points there keeps the sum in a fixed order: deterministic on the GPU too).
 """
 import warp as wp
 
@@ -27,7 +28,6 @@ def soft_predict(
     kd: float,
     gravity: wp.vec3,
     h: float,
-    max_contacts: int,
     obj_shape: wp.array(dtype=int),
     obj_size: wp.array(dtype=wp.vec3),
     # state in
@@ -47,7 +47,6 @@ def soft_predict(
     soft_pen_out: wp.array2d(dtype=float),
     soft_force_out: wp.array2d(dtype=wp.vec3),
     soft_count_out: wp.array(dtype=int),
-    soft_list_out: wp.array2d(dtype=int),
 ):
     e, i = wp.tid()
     b0 = point_bone0[i]
@@ -71,9 +70,7 @@ def soft_predict(
     soft_pen_out[e, i] = wp.max(pen, 0.0)
     if pen > 0.0:
         soft_normal_out[e, i] = -wp.quat_rotate(oq, shape_sdf_grad(obj_shape[e], obj_size[e], xl))
-        slot = wp.atomic_add(soft_count_out, e, 1)
-        if slot < max_contacts:
-            soft_list_out[e, slot] = i
+        wp.atomic_add(soft_count_out, e, 1)
 
 
 @wp.kernel

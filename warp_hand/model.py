@@ -221,7 +221,6 @@ class SimParams:
     soft_kd: float
     point_mass: float
     point_radius: float
-    max_soft_contacts: int
 
     @classmethod
     def load(cls, doc: dict | None = None) -> SimParams:
@@ -233,8 +232,7 @@ class SimParams:
                 contact_stiffness=float(c["stiffness"]), contact_damping=float(c["damping"]),
                 friction=float(c["friction"]), tangential_damping=float(c["tangential_damping"]),
                 soft_kp=float(doc["soft"]["kp"]), soft_kd=float(doc["soft"]["kd"]),
-                point_mass=float(doc["soft"]["point_mass"]), point_radius=float(doc["soft"]["point_radius"]),
-                max_soft_contacts=int(doc["soft"]["max_contacts_per_env"]))
+                point_mass=float(doc["soft"]["point_mass"]), point_radius=float(doc["soft"]["point_radius"]))
         p.validate()
         return p
 
@@ -243,8 +241,8 @@ class SimParams:
             raise ValueError(f"pd_mode must be one of {sorted(PD_MODES)}, not {self.pd_mode!r}")
         if not self.dt > 0.0:
             raise ValueError(f"dt must be positive, not {self.dt}")
-        if self.point_mass <= 0.0 or self.max_soft_contacts < 1:
-            raise ValueError("soft.point_mass must be positive and soft.max_contacts_per_env at least 1")
+        if self.point_mass <= 0.0 or self.point_radius <= 0.0:
+            raise ValueError("soft.point_mass and soft.point_radius must be positive")
 
     @property
     def soft_m_eff(self) -> float:

@@ -98,7 +98,6 @@ class Derived:
         self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
         self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # of the point on the object [N]
         self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
-        self.soft_list = wp.zeros((n, model.params.max_soft_contacts), dtype=int, device=d)
 
 
 class HandSim:
@@ -151,17 +150,16 @@ class HandSim:
             d.soft_count.zero_()
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
                          inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
-                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h,
-                                 p.max_soft_contacts, m.obj_shape, m.obj_size, d.body_pos, d.body_rot, d.body_com,
+                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape, m.obj_size, d.body_pos, d.body_rot, d.body_com,
                                  d.body_vel, d.body_omega, s0.soft_pos, s0.soft_vel, s0.obj_pos, s0.obj_rot],
-                         outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force, d.soft_count,
-                                  d.soft_list])
+                         outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force,
+                                  d.soft_count])
         self._launch("object", object_step, m.num_envs,
                      inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
-                             p.contact_damping, p.friction, p.tangential_damping, p.soft_m_eff, p.max_soft_contacts,
-                             h, s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
-                             d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_list, s0.soft_pos,
-                             d.soft_normal, d.soft_pen, d.soft_vpred, c.obj_force],
+                             p.contact_damping, p.friction, p.tangential_damping, m.num_points, p.soft_m_eff, h,
+                             s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
+                             d.contact_pen, d.contact_bone_vel, d.soft_count, s0.soft_pos, d.soft_normal, d.soft_pen,
+                             d.soft_vpred, c.obj_force],
                      outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
         if m.num_points:
             self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),
