@@ -150,8 +150,9 @@ class HandSim:
             d.soft_count.zero_()
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
                          inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
-                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape, m.obj_size, d.body_pos, d.body_rot, d.body_com,
-                                 d.body_vel, d.body_omega, s0.soft_pos, s0.soft_vel, s0.obj_pos, s0.obj_rot],
+                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape,
+                                 m.obj_size, d.body_pos, d.body_rot, d.body_com, d.body_vel, d.body_omega, s0.soft_pos,
+                                 s0.soft_vel, s0.obj_pos, s0.obj_rot],
                          outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force,
                                   d.soft_count])
         self._launch("object", object_step, m.num_envs,
