@@ -15,8 +15,8 @@ from warp_hand.sim import HandSim
 needs_cuda = pytest.mark.skipif(wp.get_cuda_device_count() == 0, reason="no CUDA device: Warp runs on the CPU here")
 
 
-def run(device, use_graph, steps, throws=True, n=64, seed=5):
-    model = HandBuilder().finalize(n, device)
+def run(device, use_graph, steps, throws=True, n=64, seed=5, hand="soft"):
+    model = HandBuilder(hand).finalize(n, device)
     rng = np.random.default_rng(seed)
     model.set_object_shapes(rng.integers(0, 4, n))
     sim = HandSim(model, substeps=20, use_graph=use_graph)
@@ -35,31 +35,37 @@ def run(device, use_graph, steps, throws=True, n=64, seed=5):
     return out
 
 
+HANDS = pytest.mark.parametrize("hand", ["skeleton", "soft"])
+
+
 @needs_cuda
-def test_cuda_graph_equals_eager_cuda():
-    a = run("cuda:0", True, 5)
-    b = run("cuda:0", False, 5)
+@HANDS
+def test_cuda_graph_equals_eager_cuda(hand):
+    a = run("cuda:0", True, 5, hand=hand)
+    b = run("cuda:0", False, 5, hand=hand)
     for (qa, pa), (qb, pb) in zip(a, b):
         assert np.array_equal(qa, qb) and np.array_equal(pa, pb)
 
 
 @needs_cuda
-def test_cpu_and_cuda_agree_without_contact():
-    cpu = run("cpu", False, 10, throws=False)
-    gpu = run("cuda:0", True, 10, throws=False)
+@HANDS
+def test_cpu_and_cuda_agree_without_contact(hand):
+    cpu = run("cpu", False, 10, throws=False, hand=hand)
+    gpu = run("cuda:0", True, 10, throws=False, hand=hand)
     dq = max(np.abs(c[0] - g[0]).max() for c, g in zip(cpu, gpu))
-    print(f"max joint difference cpu vs cuda, 200 ms, no contact: {dq:.2e} rad")
+    print(f"{hand}: max joint difference cpu vs cuda, 200 ms, no contact: {dq:.2e} rad")
     assert dq < 1e-4
 
 
 @needs_cuda
-def test_cpu_and_cuda_agree_with_contact():
+@HANDS
+def test_cpu_and_cuda_agree_with_contact(hand):
     """Contacts amplify float rounding differences (FMA, sqrt); most envs still agree closely."""
-    cpu = run("cpu", False, 10)
-    gpu = run("cuda:0", True, 10)
+    cpu = run("cpu", False, 10, hand=hand)
+    gpu = run("cuda:0", True, 10, hand=hand)
     dq = np.stack([np.abs(c[0] - g[0]).max(1) for c, g in zip(cpu, gpu)]).max(0)  # per env
     dp = np.stack([np.linalg.norm(c[1] - g[1], axis=1) for c, g in zip(cpu, gpu)]).max(0)
-    print(f"with contact, 200 ms: joint diff median {np.median(dq):.2e} max {dq.max():.2e} rad; "
+    print(f"{hand}, with contact, 200 ms: joint diff median {np.median(dq):.2e} max {dq.max():.2e} rad; "
           f"object diff median {np.median(dp):.2e} max {dp.max():.2e} m")
     assert np.median(dq) < 1e-3 and np.median(dp) < 1e-4
     assert np.quantile(dp, 0.9) < 5e-3

@@ -20,4 +20,4 @@ print(f"device copy bandwidth (read + write): {2 * 4 * n / dt / 1e9:.0f} GB/s")
 PY
 python -m pytest -q -s -p no:cacheprovider tests/test_cuda.py 2>&1 | tee "$OUT/tests_cuda.txt"
 python -m warp_hand.kernels.bench --device cuda --envs ${ENVS:-1,1024,4096,8192,16384} --json "$OUT/bench_cuda.json" 2>&1 | tee "$OUT/bench.txt"
-python -m warp_hand.kernels.bench --device cpu --envs 1 --json "$OUT/bench_cpu_device_host.json" 2>&1 | tee -a "$OUT/bench.txt"
+python -m warp_hand.kernels.bench --device cuda --soft --envs ${ENVS_SOFT:-1,1024,4096,8192,16384} --json "$OUT/bench_cuda_soft.json" 2>&1 | tee -a "$OUT/bench.txt"
