@@ -8,6 +8,19 @@ set -euo pipefail
 cd "$(dirname "$0")"
 extras=${1:-viz}
 case "$extras" in viz|dev) ;; *) echo "usage: ./setup.sh [viz|dev]" >&2; exit 2 ;; esac
+# offscreen rendering (pyvista/VTK through EGL) needs Mesa's EGL and DRI drivers from Debian
+missing=()
+for pkg in libegl1 libgl1 libgl1-mesa-dri; do
+  dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "setup: installing ${missing[*]} for offscreen rendering"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+  else
+    echo "setup: ${missing[*]} missing (needed for offscreen rendering); install them with apt-get as root"
+  fi
+fi
 python3 -m venv .venv
 pip=(.venv/bin/python -m pip -q --disable-pip-version-check)
 if ! .venv/bin/python -c "import torch" 2>/dev/null; then

@@ -26,6 +26,9 @@ def main(argv: list[str] | None = None) -> int:
     t.add_argument("--speed", type=float, default=2.0, help="throw speed [m/s], default 2")
     t.add_argument("--duration", type=float, default=1.0, help="simulated seconds, default 1")
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
+    from .inspect_cmd import add_parser as add_inspect
+
+    add_inspect(sub)
     sub.add_parser("bench", help="benchmark the simulator (see `warp-hand bench --help`)", add_help=False)
     if argv and argv[0] == "bench":
         from warp_hand.kernels.bench import main as bench_main
@@ -43,6 +46,17 @@ def main(argv: list[str] | None = None) -> int:
         from .throw_demo import main_throw
 
         return main_throw(a)
+    if a.command == "inspect":
+        from .inspect_cmd import InspectError, check_args, run_inspect
+
+        try:
+            check_args(a)
+        except InspectError as exc:
+            p.error(str(exc))
+        err = _device_ok(a.device)
+        if err:
+            p.error(err)
+        return run_inspect(a)
     return 2
 
 

@@ -96,3 +96,40 @@ def random_targets(model: HandModel, rng: np.random.Generator) -> np.ndarray:
     """Uniform random PD targets within the joint limits, (env, links) [rad]."""
     lo, hi = model.spec.link_qmin, model.spec.link_qmax
     return (lo + (hi - lo) * rng.uniform(size=(model.num_envs, len(lo)))).astype(np.float32)
+
+
+PALM_UP_FLAT = np.array([-0.7071067811865476, 0.0, 0.0, 0.7071067811865476])  # palm facing +y, fingers along -z
+PRESS_SPOT = np.array([-0.004, 0.052, 0.0])  # on the middle and ring lumbricales, in the wrist frame [m]
+
+
+def settle_hand(sim: HandSim, wrist_pos=(0.0, 1.0, 0.0), wrist_rot=PALM_UP_FLAT, steps: int = 20) -> np.ndarray:
+    """Open flat hand, object far away; run until the soft points hang still. Returns their positions (env 0)."""
+    reset_all(sim, np.zeros(sim.model.num_links), wrist_pos, wrist_rot, [5.0, 5.0, 5.0], [0.0, 0.0, 0.0])
+    for _ in range(steps):
+        sim.step()
+    return sim.state.soft_pos.numpy()[0].copy()
+
+
+def press_start(sim: HandSim, settled: np.ndarray | None, wrist_pos=(0.0, 1.0, 0.0), wrist_rot=PALM_UP_FLAT,
+                spot=PRESS_SPOT, gap: float = 1e-4) -> np.ndarray:
+    """Place env 0's object (its current shape, aligned with the hand) just above the palm at `spot`,
+    touching nothing yet. Returns the object's start position."""
+    model = sim.model
+    R = quat_to_matrix(np.asarray(wrist_rot))
+    n = R[:, 2]
+    shape = model.objects.shapes[int(model.obj_shape.numpy()[0])]
+    centre = np.asarray(wrist_pos) + R @ spot
+    # height of the object's lowest point over `spot` when its centre is at height z
+    pts = [settled] if settled is not None and len(settled) else []
+    sim.kinematics(sim.state)
+    if pts:
+        top = ((pts[0] - centre) @ n).max() + model.params.point_radius
+    else:
+        top = 0.0
+    bones_top = ((sim.derived.body_pos.numpy()[0] - centre) @ n + model.spec.body_radius).max()
+    half = shape.size[0] if shape.name == "sphere" else shape.size[2] if shape.name != "capsule" else shape.size[0]
+    c0 = centre + n * (max(top, bones_top) + half + gap)
+    reset_all(sim, np.zeros(model.num_links), wrist_pos, wrist_rot, c0, [0.0, 0.0, 0.0], obj_rot=wrist_rot)
+    if pts:
+        sim.state.soft_pos.assign(pts[0][None].astype(np.float32))
+    return c0

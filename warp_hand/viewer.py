@@ -1,0 +1,115 @@
+"""pyvista views of the simulation: bones, muscle meshes and point masses coloured by their
+displacement from rest [mm], the visual skin, and the object. Used by `warp-hand inspect`."""
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+from .asset_files import asset_path
+from .rotations import quat_to_matrix
+from .sim import HandSim
+
+
+def _pv():
+    try:
+        import pyvista as pv
+    except ImportError as exc:  # the viz extra
+        raise SystemExit("warp-hand: pyvista is not installed; install the viz extra: pip install -e '.[viz]'") from exc
+    return pv
+
+
+def _polydata(vertices: np.ndarray, faces: np.ndarray):
+    pv = _pv()
+    cells = np.hstack([np.full((len(faces), 1), 3), faces]).astype(np.int64).ravel()
+    return pv.PolyData(np.asarray(vertices, dtype=np.float64), cells)
+
+
+def object_mesh(shape) -> trimesh.Trimesh:
+    if shape.name == "sphere":
+        return trimesh.creation.icosphere(subdivisions=3, radius=shape.size[0])
+    if shape.name == "capsule":
+        m = trimesh.creation.capsule(height=2 * shape.size[1], radius=shape.size[0], count=[24, 24])
+        m.vertices = m.vertices[:, [0, 2, 1]] * [1, 1, -1]  # its axis along y
+        return m
+    return trimesh.creation.box(extents=2 * shape.size)
+
+
+class HandScene:
+    """One env of a HandSim in a pyvista Plotter; call update() after stepping."""
+
+    def __init__(self, sim: HandSim, plotter, env: int = 0, skin: bool = False, points: bool = True):
+        self.sim, self.p, self.env = sim, plotter, env
+        m = sim.model
+        self.bone_local = []
+        self.bone_meshes = []
+        for b in range(m.num_bones):
+            L, r = m.spec.body_length[b], m.spec.body_radius[b]
+            cap = trimesh.creation.capsule(height=L, radius=r, count=[10, 10])
+            local = cap.vertices[:, [0, 2, 1]] * [1, 1, -1] + [0.0, L / 2.0, 0.0]
+            self.bone_local.append(local)
+            mesh = _polydata(local, cap.faces)
+            self.bone_meshes.append(mesh)
+            plotter.add_mesh(mesh, color="ivory", opacity=0.35 if skin or sim.model.num_points else 1.0,
+                             smooth_shading=True)
+        self.skin = None
+        if skin:
+            d = np.load(asset_path("skin.npz"))
+            self.skin = {k: d[k] for k in ("rest", "faces", "bones", "weights")}
+            self._skin_local = self._bind(self.skin["rest"], self.skin["bones"])
+            self.skin_mesh = _polydata(self.skin["rest"], self.skin["faces"])
+            plotter.add_mesh(self.skin_mesh, color="peachpuff", opacity=0.5, smooth_shading=True)
+        self.soft = m.soft
+        if self.soft is not None:
+            self.muscle = _polydata(self.soft.rest, self.soft.faces)
+            self.muscle["displacement [mm]"] = np.zeros(self.soft.num_points)
+            plotter.add_mesh(self.muscle, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
+                             smooth_shading=True, scalar_bar_args={"title": "soft point displacement [mm]"})
+            self.cloud = None
+            if points:
+                self.cloud = _pv().PolyData(np.asarray(self.soft.rest, dtype=np.float64))
+                self.cloud["displacement [mm]"] = np.zeros(self.soft.num_points)
+                plotter.add_mesh(self.cloud, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
+                                 point_size=4, render_points_as_spheres=True, show_scalar_bar=False)
+        shape = m.objects.shapes[int(m.obj_shape.numpy()[env])]
+        om = object_mesh(shape)
+        self.obj_local = om.vertices.copy()
+        self.obj_mesh = _polydata(om.vertices, om.faces)
+        plotter.add_mesh(self.obj_mesh, color="tomato", opacity=0.45, smooth_shading=True)
+        self.update()
+
+    def _bind(self, rest, bones):
+        from .model import host_fk
+
+        pos, rot = host_fk(self.sim.model.spec)
+        R = np.stack([quat_to_matrix(r) for r in rot])
+        return np.einsum("pkji,pkj->pki", R[bones], rest[:, None, :] - pos[bones])
+
+    def update(self) -> None:
+        sim, e = self.sim, self.env
+        sim.kinematics(sim.state)
+        P = sim.derived.body_pos.numpy()[e]
+        R = np.stack([quat_to_matrix(q) for q in sim.derived.body_rot.numpy()[e]])
+        for b, mesh in enumerate(self.bone_meshes):
+            mesh.points = P[b] + self.bone_local[b] @ R[b].T
+        if self.skin is not None:
+            bones, w = self.skin["bones"], self.skin["weights"]
+            x = sum(w[:, j, None] * (P[bones[:, j]] + np.einsum("pij,pj->pi", R[bones[:, j]], self._skin_local[:, j]))
+                    for j in range(2))
+            self.skin_mesh.points = x
+        if self.soft is not None:
+            x = sim.state.soft_pos.numpy()[e].astype(np.float64)
+            rest = self.rest_positions(P, R)
+            disp = np.linalg.norm(x - rest, axis=1) * 1e3
+            self.muscle.points = x
+            self.muscle["displacement [mm]"] = disp
+            if self.cloud is not None:
+                self.cloud.points = x
+                self.cloud["displacement [mm]"] = disp
+        op = sim.state.obj_pos.numpy()[e]
+        orot = quat_to_matrix(sim.state.obj_rot.numpy()[e])
+        self.obj_mesh.points = op + self.obj_local @ orot.T
+
+    def rest_positions(self, P, R) -> np.ndarray:
+        s = self.soft
+        return sum(s.weights[:, j, None] * (P[s.bones[:, j]] + np.einsum("pij,pj->pi", R[s.bones[:, j]], s.local[:, j]))
+                   for j in range(2))
