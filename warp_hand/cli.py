@@ -26,6 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     t.add_argument("--speed", type=float, default=2.0, help="throw speed [m/s], default 2")
     t.add_argument("--duration", type=float, default=1.0, help="simulated seconds, default 1")
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
+    t.add_argument("--hand", default="soft", choices=["soft", "skeleton"], help="default soft (the thesis's model)")
     from .inspect_cmd import add_parser as add_inspect
 
     add_inspect(sub)

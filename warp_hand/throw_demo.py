@@ -17,8 +17,8 @@ from .sim import HandSim
 
 
 def run_throw(shape: str = "sphere", speed: float = 2.0, distance: float = 0.20, offset=(0.0, 0.0, 0.0),
-              duration: float = 1.0, device: str = "cpu", close_time: float = 0.15) -> dict:
-    builder = HandBuilder()
+              duration: float = 1.0, device: str = "cpu", close_time: float = 0.15, hand: str = "soft") -> dict:
+    builder = HandBuilder(hand)
     model = builder.finalize(1, device)
     obj = builder.objects.by_name(shape)
     model.set_object_shapes([obj.id])
@@ -43,7 +43,7 @@ def run_throw(shape: str = "sphere", speed: float = 2.0, distance: float = 0.20,
             sim.control.q_target.assign((q_open + (q_grasp - q_open) * a)[None].astype(np.float32))
         sim.step()
         pen = sim.derived.contact_pen.numpy()[0]
-        n_contacts = int((pen > 0).sum())
+        n_contacts = int((pen > 0).sum()) + (int(sim.derived.soft_count.numpy()[0]) if model.num_points else 0)
         contacts_over_time.append(n_contacts)
         max_pen = max(max_pen, float(pen.max()))
         if first_contact is None and n_contacts > 0:
@@ -53,7 +53,7 @@ def run_throw(shape: str = "sphere", speed: float = 2.0, distance: float = 0.20,
     v = sim.state.obj_vel.numpy()[0]
     dist = float(np.linalg.norm(p - centre))
     held = bool(dist < 0.07 and np.linalg.norm(v) < 0.2 and contacts_over_time[-1] > 0)
-    return {"shape": shape, "speed": speed, "start": start.tolist(), "first_contact_s": first_contact,
+    return {"hand": hand, "shape": shape, "speed": speed, "start": start.tolist(), "first_contact_s": first_contact,
             "max_penetration_mm": max_pen * 1e3, "final_contacts": contacts_over_time[-1],
             "final_distance_to_palm_cm": dist * 100, "final_speed": float(np.linalg.norm(v)), "held": held,
             "simulated_s": duration, "wall_s": wall, "real_time_factor": duration / wall,
@@ -61,13 +61,14 @@ def run_throw(shape: str = "sphere", speed: float = 2.0, distance: float = 0.20,
 
 
 def describe(r: dict) -> str:
-    lines = [f"threw a {r['shape']} at {r['speed']:.1f} m/s from 20 cm in front of the open palm"]
+    lines = [f"threw a {r['shape']} at {r['speed']:.1f} m/s from 20 cm in front of the open palm ({r['hand']} hand)"]
     if r["first_contact_s"] is None:
         lines.append("it never touched the hand")
     else:
         lines.append(f"first contact after {r['first_contact_s'] * 1e3:.0f} ms; the fingers closed over 150 ms")
     lines.append(f"after {r['simulated_s']:.1f} s: {'HELD' if r['held'] else 'not held'} - "
-                 f"{r['final_distance_to_palm_cm']:.1f} cm from the palm centre, {r['final_contacts']} bones touching,"
+                 f"{r['final_distance_to_palm_cm']:.1f} cm from the palm centre, "
+                 f"{r['final_contacts']} bones and soft points touching,"
                  f" moving at {r['final_speed']:.2f} m/s")
     lines.append(f"largest penetration {r['max_penetration_mm']:.2f} mm; simulated {r['simulated_s']:.1f} s in "
                  f"{r['wall_s']:.2f} s ({r['real_time_factor']:.1f}x real time, 1 kHz physics)")
@@ -75,7 +76,7 @@ def describe(r: dict) -> str:
 
 
 def main_throw(args) -> int:
-    r = run_throw(shape=args.shape, speed=args.speed, duration=args.duration, device=args.device)
+    r = run_throw(shape=args.shape, speed=args.speed, duration=args.duration, device=args.device, hand=args.hand)
     print(describe(r))
     if not r["finite"]:
         print("warp-hand throw: the simulation produced NaN", flush=True)
