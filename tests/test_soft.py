@@ -8,11 +8,11 @@ import trimesh
 import warp as wp
 
 from warp_hand.model import HandBuilder, host_fk
-from warp_hand.rotations import quat_axis_angle, quat_to_matrix
-from warp_hand.scenarios import reset_all
+from warp_hand.rotations import quat_to_matrix
+from warp_hand.scenarios import PALM_UP_FLAT, PRESS_SPOT, reset_all, settle_hand
 from warp_hand.sim import HandSim
 
-PALM_UP = quat_axis_angle([1, 0, 0], -math.pi / 2)
+PALM_UP = PALM_UP_FLAT
 WRIST = np.array([0.0, 1.0, 0.0])
 FAR_AWAY = [5.0, 5.0, 5.0]
 
@@ -63,11 +63,8 @@ def test_rest_positions_follow_the_bones_by_linear_blend_skinning():
     assert moved[w1 == 0].max() < 1e-9 and moved[w1 == 1].min() > 0.005
 
 
-def settle(sim, steps=20):
-    reset_all(sim, np.zeros(sim.model.num_links), WRIST, PALM_UP, FAR_AWAY, [0, 0, 0])
-    for _ in range(steps):
-        sim.step()
-    return sim.state.soft_pos.numpy()[0].copy()
+def settle(sim):
+    return settle_hand(sim, WRIST, PALM_UP)
 
 
 def test_press_settles_where_the_springs_predict_and_deforms_locally():
@@ -84,7 +81,7 @@ def test_press_settles_where_the_springs_predict_and_deforms_locally():
     n = Rw[:, 2]
     H = model.objects.by_name("cube").size[0]
     rp, kp = model.params.point_radius, model.params.soft_kp
-    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    spot = WRIST + Rw @ PRESS_SPOT
     rel = settled - spot
     hgt = rel @ n
     X, Y = rel @ Rw[:, 0], rel @ Rw[:, 1]
@@ -142,7 +139,7 @@ def rebound_speed(hand: str) -> float:
     sim = HandSim(model, substeps=1)
     Rw = quat_to_matrix(PALM_UP)
     n = Rw[:, 2]
-    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    spot = WRIST + Rw @ PRESS_SPOT
     reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, spot + n * 0.10, -n * 2.0)
     touched, best = False, 0.0
     for _ in range(150):
@@ -168,7 +165,7 @@ def test_energy_does_not_grow_when_a_sphere_lands_on_the_soft_palm():
     settle(sim)
     Rw = quat_to_matrix(PALM_UP)
     n = Rw[:, 2]
-    spot = WRIST + Rw @ np.array([-0.004, 0.052, 0.0])
+    spot = WRIST + Rw @ PRESS_SPOT
     reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, spot + n * 0.08, -n * 1.0)
     sim.step()
     energies = [sim.energy()[0]]
