@@ -201,6 +201,33 @@ class SoftSpec:
         return cls(rest, d["faces"], bones, weights, local, d["mesh_of_vertex"], [str(n) for n in d["names"]])
 
 
+SENSOR_GROUPS = ("inside", "thumb_inside", "outside")
+
+
+@dataclass
+class SensorSpec:
+    """The touch sensors of assets/sensors.json (Figure 5.4)."""
+
+    bone: np.ndarray  # (sensors,) bone index
+    pos: np.ndarray  # (sensors, 3) centre in the bone frame [m]
+    group: np.ndarray  # (sensors,) index into SENSOR_GROUPS
+    radius: float  # [m]
+
+    @property
+    def num_sensors(self) -> int:
+        return len(self.bone)
+
+    @classmethod
+    def load(cls, spec: HandSpec, doc: dict | None = None) -> "SensorSpec":
+        doc = doc if doc is not None else load_json("sensors.json")
+        try:
+            bone = np.array([spec.bone_names.index(s["bone"]) for s in doc["sensors"]], dtype=np.int32)
+            group = np.array([SENSOR_GROUPS.index(s["group"]) for s in doc["sensors"]], dtype=np.int32)
+        except ValueError as exc:
+            raise ValueError(f"sensors.json names an unknown bone or group: {exc}") from exc
+        return cls(bone, np.array([s["pos"] for s in doc["sensors"]], dtype=float), group, float(doc["radius"]))
+
+
 PD_MODES = {"explicit": 0, "implicit_damping": 1, "implicit": 2}
 
 
@@ -258,7 +285,7 @@ class HandModel:
     """
 
     def __init__(self, spec: HandSpec, params: SimParams, objects: ObjectTable, num_envs: int, device,
-                 soft: SoftSpec | None = None):
+                 soft: SoftSpec | None = None, sensors: SensorSpec | None = None):
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
         self.spec = spec
@@ -302,6 +329,12 @@ class HandModel:
                                     device=device)
         self.gravity = wp.vec3(*params.gravity)
         self.pd_mode = PD_MODES[params.pd_mode]
+        # touch sensors
+        self.sensors = sensors if sensors is not None else SensorSpec.load(spec)
+        self.num_sensors = self.sensors.num_sensors
+        self.sensor_bone = arr(self.sensors.bone, int)
+        self.sensor_pos = arr(self.sensors.pos, wp.vec3)
+        self.sensor_group = arr(self.sensors.group, int)
         # soft layer (empty arrays for the skeleton-only hand: the same code path with no points)
         self.soft = soft
         self.num_points = soft.num_points if soft is not None else 0
@@ -344,9 +377,11 @@ class HandBuilder:
         self.params = SimParams.load(sim)
         self.objects = ObjectTable.load(objects)
         self.soft = SoftSpec.load(self.spec) if hand == "soft" else None
+        self.sensors = SensorSpec.load(self.spec)
 
     def finalize(self, num_envs: int, device=None) -> HandModel:
-        return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device), self.soft)
+        return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device), self.soft,
+                         self.sensors)
 
 
 def host_fk(spec: HandSpec, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -16,6 +16,7 @@ from warp_hand.kernels.hand_dynamics import hand_dynamics
 from warp_hand.kernels.hand_kinematics import hand_kinematics
 from warp_hand.kernels.object_body import object_step
 from warp_hand.kernels.reset import reset_envs
+from warp_hand.kernels.sensors import touch_sensors
 from warp_hand.kernels.soft import soft_integrate, soft_predict, soft_reset
 from warp_hand.kernels.wrist import process_targets, wrist_command, wrist_step
 
@@ -98,6 +99,8 @@ class Derived:
         self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
         self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # of the point on the object [N]
         self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
+        self.touch = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where a sensor touches the object
+        self.touch_count = wp.zeros((n, 3), dtype=int, device=d)  # active inside, thumb-inside, outside sensors
 
 
 class HandSim:
@@ -146,6 +149,11 @@ class HandSim:
                      inputs=[m.body_length, m.body_radius, m.obj_shape, m.obj_size, d.body_pos, d.body_rot,
                              d.body_com, d.body_vel, d.body_omega, s0.obj_pos, s0.obj_rot],
                      outputs=[d.contact_point, d.contact_normal, d.contact_pen, d.contact_bone_vel])
+        d.touch_count.zero_()
+        self._launch("sensors", touch_sensors, (m.num_envs, m.num_sensors),
+                     inputs=[m.sensor_bone, m.sensor_pos, m.sensor_group, m.sensors.radius, m.obj_shape, m.obj_size,
+                             d.body_pos, d.body_rot, s0.obj_pos, s0.obj_rot],
+                     outputs=[d.touch, d.touch_count])
         if m.num_points:
             d.soft_count.zero_()
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),

@@ -70,6 +70,8 @@ class HandScene:
                 self.cloud["displacement [mm]"] = np.zeros(self.soft.num_points)
                 plotter.add_mesh(self.cloud, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
                                  point_size=4, render_points_as_spheres=True, show_scalar_bar=False)
+        # touch sensors: green inside, red outside of the thumb; drawn solid when touching
+        self.sensor_actors = []
         shape = m.objects.shapes[int(m.obj_shape.numpy()[env])]
         om = object_mesh(shape)
         self.obj_local = om.vertices.copy()
@@ -105,9 +107,28 @@ class HandScene:
             if self.cloud is not None:
                 self.cloud.points = x
                 self.cloud["displacement [mm]"] = disp
+        self._draw_sensors(P, R)
         op = sim.state.obj_pos.numpy()[e]
         orot = quat_to_matrix(sim.state.obj_rot.numpy()[e])
         self.obj_mesh.points = op + self.obj_local @ orot.T
+
+    def _draw_sensors(self, P, R) -> None:
+        pv = _pv()
+        sens = self.sim.model.sensors
+        x = P[sens.bone] + np.einsum("sij,sj->si", R[sens.bone], sens.pos)
+        touch = self.sim.derived.touch.numpy()[self.env] > 0
+        for actor in self.sensor_actors:
+            self.p.remove_actor(actor)
+        self.sensor_actors = []
+        for outside in (False, True):
+            for active in (False, True):
+                sel = ((sens.group == 2) == outside) & (touch == active)
+                if not sel.any():
+                    continue
+                glyphs = pv.PolyData(x[sel].astype(np.float64)).glyph(geom=pv.Sphere(radius=sens.radius * 0.5),
+                                                                      scale=False, orient=False)
+                self.sensor_actors.append(self.p.add_mesh(glyphs, color="red" if outside else "limegreen",
+                                                          opacity=1.0 if active else 0.3))
 
     def rest_positions(self, P, R) -> np.ndarray:
         s = self.soft

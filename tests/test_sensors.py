@@ -1,0 +1,60 @@
+"""Touch sensors (Figure 5.4): 35 spheres on the bones; overlap with the object's exact shape."""
+import numpy as np
+
+from warp_hand.model import SENSOR_GROUPS, HandBuilder, host_fk
+from warp_hand.rotations import quat_to_matrix
+from warp_hand.scenarios import reset_all
+from warp_hand.sim import HandSim
+
+
+def test_sensor_layout_of_figure_5_4():
+    sensors = HandBuilder("skeleton").sensors
+    groups = [SENSOR_GROUPS[g] for g in sensors.group]
+    assert len(groups) == 35
+    assert groups.count("inside") + groups.count("thumb_inside") == 28
+    assert groups.count("thumb_inside") >= 2 and groups.count("outside") == 7
+    spec = HandBuilder("skeleton").spec
+    thumb = {spec.bone_names.index(n) for n in ("Thumb1", "Thumb2", "Thumb3")}
+    assert all(b in thumb for b, g in zip(sensors.bone, groups) if g in ("outside", "thumb_inside"))
+
+
+def test_each_sensor_fires_exactly_when_the_object_overlaps_it():
+    """Env 2k puts a sphere's surface 0.8 radius from sensor k (must fire), env 2k+1 at 1.2 radius (must not);
+    the sphere comes from outside the hand along the line from the bone axis through the sensor."""
+    for shape in ("sphere", "cube"):
+        builder = HandBuilder("skeleton")
+        sensors = builder.sensors
+        n = 2 * sensors.num_sensors
+        model = builder.finalize(n, "cpu")
+        obj = builder.objects.by_name(shape)
+        model.set_object_shapes(np.full(n, obj.id))
+        sim = HandSim(model, substeps=1)
+        pos, rot = host_fk(model.spec)
+        half = obj.size[0]  # sphere radius; cube half extent (a face points at the sensor)
+        centres = np.zeros((n, 3))
+        rots = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+        for k in range(sensors.num_sensors):
+            b = sensors.bone[k]
+            R = quat_to_matrix(rot[b])
+            x = pos[b] + R @ sensors.pos[k]
+            axis_pt = pos[b] + R @ np.array([0.0, sensors.pos[k][1], 0.0])
+            out = (x - axis_pt) / np.linalg.norm(x - axis_pt)
+            for j, f in enumerate((0.8, 1.2)):
+                centres[2 * k + j] = x + out * (half + f * sensors.radius)
+                if shape == "cube":  # turn the cube so that its +z face points back at the sensor
+                    z = -out
+                    xa = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0.0, 0.0], z)
+                    xa /= np.linalg.norm(xa)
+                    from warp_hand.rotations import quat_from_matrix
+
+                    rots[2 * k + j] = quat_from_matrix(np.stack([xa, np.cross(z, xa), z], 1))
+        reset_all(sim, np.zeros(model.num_links), [0, 0, 0], [0, 0, 0, 1.0], centres, [0, 0, 0], obj_rot=rots)
+        sim.step()
+        touch = sim.derived.touch.numpy()
+        for k in range(sensors.num_sensors):
+            assert touch[2 * k, k] == 1.0, (shape, k)
+            assert touch[2 * k + 1, k] == 0.0, (shape, k)
+        counts = sim.derived.touch_count.numpy()
+        for e in range(n):
+            g = np.bincount(sensors.group[touch[e] > 0], minlength=3)
+            assert np.array_equal(counts[e], g)
