@@ -218,7 +218,7 @@ class SensorSpec:
         return len(self.bone)
 
     @classmethod
-    def load(cls, spec: HandSpec, doc: dict | None = None) -> "SensorSpec":
+    def load(cls, spec: HandSpec, doc: dict | None = None) -> SensorSpec:
         doc = doc if doc is not None else load_json("sensors.json")
         try:
             bone = np.array([spec.bone_names.index(s["bone"]) for s in doc["sensors"]], dtype=np.int32)
