@@ -142,6 +142,19 @@ class HandSim:
                      outputs=[d.link_pos, d.link_axis, d.link_omega, d.body_pos, d.body_rot, d.body_com,
                               d.body_vel, d.body_omega, d.body_inertia])
 
+    def _sensors(self, s: HandState) -> None:
+        m, d = self.model, self.derived
+        d.touch_count.zero_()
+        self._launch("sensors", touch_sensors, (m.num_envs, m.num_sensors),
+                     inputs=[m.sensor_bone, m.sensor_pos, m.sensor_group, m.sensors.radius, m.obj_shape, m.obj_size,
+                             d.body_pos, d.body_rot, s.obj_pos, s.obj_rot],
+                     outputs=[d.touch, d.touch_count])
+
+    def sense(self, s: HandState) -> None:
+        """Bone kinematics and touch sensors of state s (into self.derived), outside the substep loop."""
+        self.kinematics(s)
+        self._sensors(s)
+
     def substep(self, s0: HandState, s1: HandState) -> None:
         m, d, c, p, h = self.model, self.derived, self.control, self.model.params, self.dt
         self.kinematics(s0)
@@ -149,11 +162,7 @@ class HandSim:
                      inputs=[m.body_length, m.body_radius, m.obj_shape, m.obj_size, d.body_pos, d.body_rot,
                              d.body_com, d.body_vel, d.body_omega, s0.obj_pos, s0.obj_rot],
                      outputs=[d.contact_point, d.contact_normal, d.contact_pen, d.contact_bone_vel])
-        d.touch_count.zero_()
-        self._launch("sensors", touch_sensors, (m.num_envs, m.num_sensors),
-                     inputs=[m.sensor_bone, m.sensor_pos, m.sensor_group, m.sensors.radius, m.obj_shape, m.obj_size,
-                             d.body_pos, d.body_rot, s0.obj_pos, s0.obj_rot],
-                     outputs=[d.touch, d.touch_count])
+        self._sensors(s0)
         if m.num_points:
             d.soft_count.zero_()
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),

@@ -1,0 +1,114 @@
+"""The proactive environment (Section 5.3): VecEnv contract, Table 5.1 actions, rewards, resets."""
+import math
+
+import numpy as np
+import torch
+
+from warp_hand.envs.proactive import TERMS, ProactiveConfig, ProactiveEnv
+
+
+def make(n=6, **kw):
+    return ProactiveEnv(n, "cpu", ProactiveConfig(**kw))
+
+
+def test_shapes_contract_and_double_buffered_observations():
+    env = make(hand="skeleton")
+    obs = env.get_observations()["policy"]
+    assert obs.shape == (6, env.obs_dim) and env.num_actions == 17 and env.max_episode_length == 25
+    assert torch.isfinite(obs).all()
+    kept = obs.clone()
+    obs2, rew, done, extras = env.step(torch.rand(6, 17) * 2 - 1)
+    assert torch.equal(obs, kept)  # the previous step's tensor is untouched (rsl-rl still holds it)
+    assert obs2["policy"].data_ptr() != obs.data_ptr()
+    assert rew.shape == (6,) and done.shape == (6,) and extras["time_outs"].dtype == torch.bool
+    assert set(extras["log"]) >= {f"/reward/{t}" for t in TERMS}
+
+
+def test_actions_follow_table_5_1():
+    env = make(n=2, hand="skeleton")
+    spec = env.model.spec
+    q0 = env.sim.control.q_target.numpy().copy()
+    a = torch.zeros(2, 17)
+    a[0] = -0.5  # negative: add_abs DOFs still close, the others open
+    a[1] = 5.0  # clamped to 1
+    env.step(a)
+    q = env.sim.control.q_target.numpy()
+    step = math.radians(60.0)
+    for k, act in enumerate(spec.actions):
+        link = spec.link_index(act["dof"])
+        lo = math.radians(act["clamp"][0])
+        if act["dof"] == "TMC.y":
+            z = spec.link_index("TMC.z")
+            hi0, hi1 = q[0, z] + math.radians(20), q[1, z] + math.radians(20)
+        else:
+            hi0 = hi1 = math.radians(act["clamp"][1])
+        d0 = 0.5 * step if act["add_abs"] else -0.5 * step
+        assert math.isclose(q[0, link], min(max(q0[0, link] + d0, lo), hi0), abs_tol=1e-5), act["dof"]
+        assert math.isclose(q[1, link], min(max(q0[1, link] + step, lo), hi1), abs_tol=1e-5), act["dof"]
+
+
+def test_rewards_match_the_formulas_and_time_outs_are_apart():
+    env = make(n=8, hand="soft", episode_s=0.12)  # 3 decisions
+    assert env.max_episode_length == 3
+    seen_timeout = False
+    for _ in range(9):
+        obs, rew, done, extras = env.step(torch.zeros(8, 17))
+        terms = torch.stack([extras["log"][f"/reward/{t}"] for t in TERMS])
+        assert torch.isfinite(terms).all() and torch.isfinite(rew).all()
+        t = env._terms.numpy()
+        w = env.cfg.weights
+        assert np.allclose(rew.numpy(), w[0] * t[:, 0] + w[1] * t[:, 1] + w[2] * t[:, 2] + t[:, 3] + t[:, 4], atol=1e-6)
+        tout = extras["time_outs"].numpy()
+        assert np.all(done.numpy()[tout])  # a time-out ends the episode
+        assert np.all(t[tout, 4] != 0.0) and np.all(t[~tout, 4] == 0.0)  # r_steady only at the end
+        assert np.all((t[:, 3] == -1.0) == (done.numpy() & ~tout))  # r_distance only on termination
+        seen_timeout |= bool(tout.any())
+    assert seen_timeout
+    assert env.episode_length_buf.max() <= env.max_episode_length
+
+
+def test_step_reward_terms_from_sensor_counts():
+    """The kernel's terms for crafted sensor counts: r_inside = (e^(3n) - 1) / (e^3 - 1) with
+    n = clamp(inside / 14, 0, 1); r_thumb = (thumb - 2) / 2; r_outside = outside / 7."""
+    import warp as wp
+    from warp_hand.kernels.proactive import proactive_rewards
+
+    from warp_hand.scenarios import PALM_CENTRE
+
+    counts = np.array([[0, 0, 0], [5, 2, 1], [10, 4, 7], [20, 4, 3]], dtype=np.int32)  # inside, thumb, outside
+    n = len(counts)
+    outs = [wp.zeros((n, 5), dtype=float), wp.zeros(n, dtype=float), wp.zeros(n, dtype=int), wp.zeros(n, dtype=int),
+            wp.zeros(n, dtype=int)]
+    wp.launch(proactive_rewards, dim=n,
+              inputs=[wp.vec3(*PALM_CENTRE), 0.24, 25, 0.7, 0.3, -1.0, wp.zeros(n, dtype=wp.vec3),
+                      wp.array(np.tile([0, 0, 0, 1.0], (n, 1)), dtype=wp.quat), wp.zeros(n, dtype=wp.vec3),
+                      wp.array(counts), wp.array(np.full(n, 3), dtype=int)],
+              outputs=outs, device="cpu")
+    terms = outs[0].numpy()
+    inside = counts[:, 0] + counts[:, 1]
+    norm = np.clip(inside / 14.0, 0, 1)
+    assert np.allclose(terms[:, 0], (np.exp(3 * norm) - 1) / (np.exp(3) - 1), atol=1e-6)
+    assert np.allclose(terms[:, 1], (counts[:, 1] - 2) / 2.0)
+    assert np.allclose(terms[:, 2], counts[:, 2] / 7.0)
+    assert np.all(terms[:, 3:] == 0.0)  # object at the wrist origin: within 24 cm; not the last step
+    assert np.allclose(outs[1].numpy(), 0.7 * terms[:, 0] + 0.3 * terms[:, 1] - terms[:, 2])
+
+
+def test_curriculum_shapes_and_resets_only_of_finished_envs():
+    env = make(n=16, hand="skeleton", shapes=(0,))
+    assert set(env.model.obj_shape.numpy()) == {0}
+    env.set_shapes((2, 3))
+    ep_before = env._episode.numpy().copy()
+    shapes_before = env.model.obj_shape.numpy().copy()
+    for _ in range(30):
+        _, _, done, _ = env.step(torch.zeros(16, 17))
+    ep = env._episode.numpy()
+    restarted = ep > ep_before
+    assert restarted.any()
+    assert set(env.model.obj_shape.numpy()[restarted]) <= {2, 3}
+    assert np.array_equal(env.model.obj_shape.numpy()[~restarted], shapes_before[~restarted])
+    try:
+        env.set_shapes((7,))
+        raise AssertionError("an unknown shape id was accepted")
+    except ValueError:
+        pass

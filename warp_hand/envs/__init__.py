@@ -1,0 +1,1 @@
+"""Batched learning environments of Chapter 5 on the Warp simulator (rsl-rl VecEnv contract)."""

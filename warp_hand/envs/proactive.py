@@ -1,0 +1,203 @@
+"""The proactive environment (thesis Sections 5.3 and 6.1): the fingers learn to catch.
+
+1 kHz physics, 25 Hz decisions (40 substeps a step). At each reset an object of an allowed shape
+(the curriculum sets which) starts 16-24 cm in front of the palm and flies at it; the hand's
+orientation is turned about z by +-20 and about x by +-40 degrees. 17 actions (Table 5.1); the
+observations and rewards of Section 5.3 (see kernels.proactive). Implements rsl-rl's VecEnv
+contract: TensorDict observations ("policy"), rewards, dones, extras with "time_outs" and a
+"log" of every reward term. Observations are double-buffered: the tensor returned by one step is
+not written by the next (rsl-rl keeps it until it has stored the transition).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+import warp as wp
+
+from warp_hand.kernels.proactive import proactive_actions, proactive_observe, proactive_rewards, proactive_sample
+
+from ..model import HandBuilder
+from ..scenarios import PALM_CENTRE
+from ..sim import HandSim
+
+TERMS = ("inside", "thumb", "outside", "distance", "steady")
+
+
+@dataclass
+class ProactiveConfig:
+    """Settings of the proactive environment (defaults from Sections 5.3 and 6.1)."""
+
+    hand: str = "soft"
+    """'soft' (the thesis's model) or 'skeleton'."""
+    shapes: tuple[int, ...] = (0, 1, 2, 3)
+    """Shape ids that may be thrown (0 sphere, 1 cube, 2 capsule, 3 prism); the curriculum narrows it."""
+    decision_hz: float = 25.0
+    episode_s: float = 1.0
+    """Episode length [s]: the object arrives within 0.25 s; the rest tests the hold (r_steady at the end)."""
+    distance: tuple[float, float] = (0.16, 0.24)
+    """Start distance of the object from the palm centre [m]."""
+    speed: tuple[float, float] = (1.0, 2.0)
+    """Throw speed [m/s] (our choice: the thesis does not give one; slower than the reactive 2 m/s since the
+    object starts only 16-24 cm away, like the last 0.1 s of a 2-3 m throw after the hand has met it)."""
+    rot_z_deg: float = 20.0
+    rot_x_deg: float = 40.0
+    action_strength_deg: float = 60.0
+    """Table 5.1: clamped actions times 60 (degrees per decision)."""
+    max_distance: float = 0.24
+    weights: tuple[float, float, float] = (0.7, 0.3, -1.0)
+    """w_inside, w_thumb, w_outside."""
+    seed: int = 0
+    base_pos: tuple[float, float, float] = (0.0, 1.2, 0.0)
+    extra: dict = field(default_factory=dict)
+
+
+class ProactiveEnv:
+    """num_envs proactive environments on one Warp device; torch tensors share its memory."""
+
+    def __init__(self, num_envs: int, device: str = "cpu", cfg: ProactiveConfig | None = None):
+        self.cfg = cfg if cfg is not None else ProactiveConfig()
+        c = self.cfg
+        builder = HandBuilder(c.hand)
+        self.model = builder.finalize(num_envs, device)
+        m = self.model
+        self.wp_device = m.device
+        self.device = wp.device_to_torch(m.device)
+        self.num_envs = num_envs
+        substeps = int(round(1.0 / (c.decision_hz * m.params.dt)))
+        self.sim = HandSim(m, substeps=substeps)
+        self.max_episode_length = int(round(c.episode_s * c.decision_hz))
+        spec = m.spec
+        acts = spec.actions
+        self.num_actions = len(acts)
+        link, add_abs, lo, hi, hi_link, hi_off = [], [], [], [], [], []
+        for a in acts:
+            joint_dof = a["dof"]
+            link.append(spec.link_index(joint_dof))
+            add_abs.append(int(a["add_abs"]))
+            lo.append(math.radians(a["clamp"][0]))
+            bound = a["clamp"][1]
+            if isinstance(bound, str):  # "TMC.z+20": the upper bound follows another DOF
+                name, off = bound.split("+")
+                hi_link.append(spec.link_index(name))
+                hi_off.append(math.radians(float(off)))
+                hi.append(0.0)
+            else:
+                hi_link.append(-1)
+                hi_off.append(0.0)
+                hi.append(math.radians(bound))
+        d = m.device
+        self._act = dict(link=wp.array(link, dtype=int, device=d), add_abs=wp.array(add_abs, dtype=int, device=d),
+                         lo=wp.array(lo, dtype=float, device=d), hi=wp.array(hi, dtype=float, device=d),
+                         hi_link=wp.array(hi_link, dtype=int, device=d),
+                         hi_off=wp.array(hi_off, dtype=float, device=d))
+        table = m.objects.shapes
+        self._shape_size = wp.array(np.stack([s.size for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
+        self._shape_mass = wp.array([s.mass for s in table], dtype=float, device=d)
+        self._shape_inertia = wp.array(np.stack([s.inertia for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
+        self.set_shapes(c.shapes)
+        n = num_envs
+        self.obs_dim = 4 + 13 * m.num_bones + m.num_sensors + 13 + 6
+        self._obs = [wp.zeros((n, self.obs_dim), dtype=float, device=d) for _ in range(2)]
+        self._obs_t = [wp.to_torch(o) for o in self._obs]
+        self._which = 0
+        self._terms = wp.zeros((n, len(TERMS)), dtype=float, device=d)
+        self._reward = wp.zeros(n, dtype=float, device=d)
+        self._terminated = wp.zeros(n, dtype=int, device=d)
+        self._time_out = wp.zeros(n, dtype=int, device=d)
+        self._held = wp.zeros(n, dtype=int, device=d)
+        self._done = wp.ones(n, dtype=int, device=d)
+        self._steps = wp.zeros(n, dtype=int, device=d)
+        self._episode = wp.zeros(n, dtype=int, device=d)
+        self._mask = wp.zeros(n, dtype=int, device=d)
+        self._reset_q = wp.zeros((n, m.num_links), dtype=float, device=d)
+        self._wrist_pos = wp.zeros(n, dtype=wp.vec3, device=d)
+        self._wrist_rot = wp.zeros(n, dtype=wp.quat, device=d)
+        self._obj = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d),
+                     wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.vec3, device=d)]
+        self.episode_length_buf = wp.to_torch(self._steps)
+        self._actions = wp.zeros((n, self.num_actions), dtype=float, device=d)
+        self._actions_t = wp.to_torch(self._actions)
+        self._reset_done()
+        self._observe()
+
+    # --- curriculum ------------------------------------------------------------------------------
+    def set_shapes(self, shapes) -> None:
+        """Shapes thrown from the next resets on (the curriculum's lesson)."""
+        shapes = tuple(int(s) for s in shapes)
+        if not shapes or any(s not in range(len(self.model.objects.shapes)) for s in shapes):
+            raise ValueError(f"shapes must be ids among {self.model.objects.describe()}, not {shapes}")
+        self.cfg.shapes = shapes
+        self._allowed = wp.array(shapes, dtype=int, device=self.model.device)
+
+    # --- VecEnv contract -------------------------------------------------------------------------
+    def get_observations(self):
+        from tensordict import TensorDict
+
+        return TensorDict({"policy": self._obs_t[self._which]}, batch_size=[self.num_envs], device=self.device)
+
+    def step(self, actions: torch.Tensor):
+        m, c = self.model, self.cfg
+        if actions.shape != (self.num_envs, self.num_actions):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {self.num_actions}), "
+                             f"not {tuple(actions.shape)}")
+        self._actions_t.copy_(actions.detach())
+        wp.launch(proactive_actions, dim=self.num_envs,
+                  inputs=[self._act["link"], self._act["add_abs"], self._act["lo"], self._act["hi"],
+                          self._act["hi_link"], self._act["hi_off"], self.num_actions,
+                          math.radians(c.action_strength_deg), self._actions],
+                  outputs=[self.sim.control.q_target], device=m.device)
+        self.sim.step()
+        self.episode_length_buf += 1
+        s, dv = self.sim.state, self.sim.derived
+        wp.launch(proactive_rewards, dim=self.num_envs,
+                  inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, *c.weights, s.wrist_pos,
+                          s.wrist_rot, s.obj_pos, dv.touch_count, self._steps],
+                  outputs=[self._terms, self._reward, self._terminated, self._time_out, self._held], device=m.device)
+        terms = wp.to_torch(self._terms).clone()
+        reward = wp.to_torch(self._reward).clone()
+        terminated = wp.to_torch(self._terminated).bool()
+        time_out = wp.to_torch(self._time_out).bool()
+        done = terminated | time_out
+        finished = done.float().sum().clamp(min=1.0)
+        log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(TERMS)}
+        log["/episode/held_at_end"] = (wp.to_torch(self._held).float().sum() / finished)
+        log["/episode/dropped"] = (terminated.float().sum() / finished)
+        extras = {"time_outs": time_out.clone(), "log": log}
+        wp.to_torch(self._done).copy_(done.int())
+        self._reset_done()
+        self._which = 1 - self._which
+        self._observe()
+        return self.get_observations(), reward, done.clone(), extras
+
+    def reset(self):
+        """Reset every env (a new episode everywhere)."""
+        self._done.fill_(1)
+        self._reset_done()
+        self._observe()
+        return self.get_observations()
+
+    # --- internals -------------------------------------------------------------------------------
+    def _reset_done(self) -> None:
+        m, c = self.model, self.cfg
+        wp.launch(proactive_sample, dim=self.num_envs,
+                  inputs=[c.seed, self._episode, self._done, self._allowed, len(c.shapes), self._shape_size,
+                          self._shape_mass, self._shape_inertia, wp.vec3(*c.base_pos), wp.vec3(*PALM_CENTRE),
+                          c.distance[0], c.distance[1], c.speed[0], c.speed[1], math.radians(c.rot_z_deg),
+                          math.radians(c.rot_x_deg), m.gravity],
+                  outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
+                           m.obj_mass, m.obj_inertia], device=m.device)
+        self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
+        steps = self.episode_length_buf
+        steps.mul_(1 - wp.to_torch(self._mask))
+
+    def _observe(self) -> None:
+        m, s, dv = self.model, self.sim.state, self.sim.derived
+        self.sim.sense(s)  # bone poses and touch status of the current state (new episodes included)
+        wp.launch(proactive_observe, dim=self.num_envs,
+                  inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.obs_dim, s.wrist_pos, s.wrist_rot,
+                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch, m.obj_shape, s.obj_pos,
+                          s.obj_rot, s.obj_vel, s.obj_omega],
+                  outputs=[self._obs[self._which]], device=m.device)
