@@ -117,11 +117,20 @@ class ProactiveEnv:
         self._wrist_rot = wp.zeros(n, dtype=wp.quat, device=d)
         self._obj = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d),
                      wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.vec3, device=d)]
-        self.episode_length_buf = wp.to_torch(self._steps)
+        self._steps_t = wp.to_torch(self._steps)
         self._actions = wp.zeros((n, self.num_actions), dtype=float, device=d)
         self._actions_t = wp.to_torch(self._actions)
         self._reset_done()
         self._observe()
+
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        """Decisions taken in the current episode, (env,) int32; shares memory with the kernels' counter."""
+        return self._steps_t
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:  # rsl-rl assigns it (init_at_random_ep_len)
+        self._steps_t.copy_(value.to(self._steps_t.dtype))
 
     # --- curriculum ------------------------------------------------------------------------------
     def set_shapes(self, shapes) -> None:
@@ -150,7 +159,7 @@ class ProactiveEnv:
                           math.radians(c.action_strength_deg), self._actions],
                   outputs=[self.sim.control.q_target], device=m.device)
         self.sim.step()
-        self.episode_length_buf += 1
+        self._steps_t += 1
         s, dv = self.sim.state, self.sim.derived
         wp.launch(proactive_rewards, dim=self.num_envs,
                   inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, *c.weights, s.wrist_pos,
@@ -190,8 +199,7 @@ class ProactiveEnv:
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
-        steps = self.episode_length_buf
-        steps.mul_(1 - wp.to_torch(self._mask))
+        self._steps_t.mul_(1 - wp.to_torch(self._mask))
 
     def _observe(self) -> None:
         m, s, dv = self.model, self.sim.state, self.sim.derived
