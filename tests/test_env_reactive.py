@@ -1,0 +1,84 @@
+"""The reactive environment (Sections 5.2 and 6.1): throws, actions, rewards and the VecEnv contract."""
+import math
+
+import torch
+
+from warp_hand.envs.reactive import TERMS, ReactiveConfig, ReactiveEnv
+
+
+def test_contract_and_double_buffering():
+    env = ReactiveEnv(8)
+    obs = env.get_observations()["policy"]
+    assert obs.shape == (8, env.obs_dim) and env.num_actions == 7 and torch.isfinite(obs).all()
+    kept = obs.clone()
+    obs2, rew, done, extras = env.step(torch.rand(8, 7) * 2 - 1)
+    assert torch.equal(obs, kept) and obs2["policy"].data_ptr() != obs.data_ptr()
+    assert rew.shape == (8,) and extras["time_outs"].dtype == torch.bool
+    assert set(extras["log"]) >= {f"/reward/{t}" for t in TERMS}
+
+
+def test_throws_are_catchable_lobs_from_2_to_3_m():
+    env = ReactiveEnv(256, cfg=ReactiveConfig(seed=3))
+    c = env.cfg
+    start, vel = env.obj_pos.clone(), env.obj_vel.clone()
+    flat = start - env.head
+    flat[:, 1] = 0
+    assert flat.norm(dim=1).min() >= c.throw_distance[0] - 1e-5 and flat.norm(dim=1).max() <= c.throw_distance[1] + 1e-5
+    assert torch.allclose(vel[:, [0, 2]].norm(dim=1), torch.full((256,), c.horizontal_speed), atol=1e-4)
+    # each path passes through its target point, in reach, in front and not at the character's bottom left
+    flat_t = env.target - start
+    flat_t[:, 1] = 0
+    t = (flat_t.norm(dim=1) / c.horizontal_speed)[:, None]
+    assert torch.allclose(start + vel * t + 0.5 * env.g * t**2, env.target, atol=1e-4)
+    r = (env.target - env.shoulder).norm(dim=1)
+    assert (r <= c.reach * 0.9 + 1e-5).all() and (r >= c.min_reach - 1e-5).all()
+    assert (env.target[:, 2] > env.shoulder[2]).all()
+    bottom_left = (env.target[:, 0] > env.head[0]) & (env.target[:, 1] < env.shoulder[1])
+    assert not bottom_left.any()
+    assert (env.target[:, 0] > env.head[0]).any() and (env.target[:, 1] < env.shoulder[1]).any()  # both occur
+
+
+def test_actions_move_at_most_3_degrees_within_the_limits():
+    env = ReactiveEnv(4)
+    q0 = env.q.clone()
+    env.step(torch.full((4, 7), 10.0))
+    step = math.radians(3.0)
+    assert torch.allclose(env.q, torch.minimum(q0 + step, env.qmax), atol=1e-6)
+    for _ in range(100):
+        env.step(torch.full((4, 7), -1.0))
+    assert (env.q >= env.qmin - 1e-6).all()
+
+
+def test_reward_terms():
+    env = ReactiveEnv(2)
+    palm, normal = env._palm()
+    moved = torch.zeros(2, 7)
+    # object flying straight into the palm, its path through the palm: forward = 1, route = 1, no displacement
+    env.obj_pos[:] = palm + normal * 0.5
+    env.obj_vel[:] = -normal * 2.0 + 0.0
+    env.g = torch.zeros(3)  # a straight path for this check
+    terms = env._rewards(moved, palm, normal)
+    assert torch.allclose(terms[:, 2], torch.ones(2), atol=1e-3)  # r_forward
+    assert torch.allclose(terms[:, 1], torch.ones(2), atol=1e-3)  # r_route
+    assert torch.all(terms[:, 0] == 0)
+    # flying away along the palm normal: forward = 0
+    env.obj_vel[:] = normal * 2.0
+    env.obj_pos[:] = palm + normal * 0.5
+    terms = env._rewards(moved, palm, normal)
+    assert torch.allclose(terms[:, 2], torch.zeros(2), atol=1e-4)
+    # a path that passes 40 cm from the palm earns no route reward
+    side = torch.nn.functional.normalize(torch.cross(normal, torch.tensor([0.0, 1.0, 0.0]).expand(2, 3), dim=1), dim=1)
+    env.obj_pos[:] = palm + side * 0.4 + normal * 0.5
+    env.obj_vel[:] = -normal * 2.0
+    assert torch.all(env._rewards(moved, palm, normal)[:, 1] == 0.0)
+    # displacement is penalised more as the object comes closer
+    moved[:, 0] = 0.05
+    env.obj_pos[:] = palm + normal * 0.1
+    near = env._rewards(moved, palm, normal)[:, 0]
+    env.obj_pos[:] = palm + normal * 1.0
+    far = env._rewards(moved, palm, normal)[:, 0]
+    assert (near > far).all() and (far > 0).all()
+    # in the palm: +1 and the episode ends
+    env.obj_pos[:] = palm
+    terms = env._rewards(torch.zeros(2, 7), palm, normal)
+    assert torch.all(terms[:, 3] == 1.0) and torch.all(terms[:, 4] == 0.0)

@@ -1,0 +1,298 @@
+"""The reactive environment (thesis Sections 5.2 and 6.1): the arm learns to put the palm in the
+object's way.
+
+The arm is kinematic and steps at 60 Hz; 7 actions, clamped to [-1, 1] and scaled to 3 degrees of
+change per step, move the shoulder (3), elbow (2) and wrist (2) within Table 4.2's limits. The hand
+is the simple collider of the thesis (a palm plate). Each episode throws an object from 2-3 m from
+the head toward a point within the arm's reach, from every direction in front of the character
+except toward its bottom left (Figure 6.3), on a ballistic path whose horizontal speed is 2 m/s
+(the thesis's "initial velocity 2 m/s": with gravity a throw from 2-3 m at 2 m/s in total cannot
+arrive, so we read it as the horizontal speed of a lob). Catchable throws only: the target point
+lies within the reach.
+
+Rewards (weights -0.1, 0.35, 0.65 on the step terms):
+- r_disp = (1 - dist / maxDist) * (2 d_shoulder + 0.7 d_elbow + 0.3 d_wrist), d = summed |angle change|
+  [rad] of the joint's DOFs this step, dist = object-palm distance, maxDist = its value at the throw;
+- r_route = (e^(3 (1 - distRoute / 0.3)) - 1) / (e^3 - 1) for distRoute < 0.3 m, else 0, distRoute the
+  palm's distance to the object's remaining trajectory (the thesis prints dist/distRoute inside the
+  exponent; "no reward beyond 30 cm" and the range 0..1 give this as the intent);
+- r_forward = (e^(3 angle / 180) - 1) / (e^3 - 1), angle [deg] between the object's velocity and the palm
+  normal (1 when the object flies straight into the palm);
+- terminal: +1 when the object hits the palm plate, -1 when it is out of reach (beyond the reach and
+  moving away, or below the lowest reachable height) or behind the shoulder.
+Implements rsl-rl's VecEnv contract like ProactiveEnv.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+import warp as wp
+
+from ..arm import ArmFK, ArmSpec
+from ..objects import ObjectTable
+from ..scenarios import PALM_CENTRE
+
+TERMS = ("disp", "route", "forward", "palm_hit", "pos")
+ROUTE_POINTS = 5
+
+
+@dataclass
+class ReactiveConfig:
+    """Settings of the reactive environment (defaults from Sections 5.2 and 6.1)."""
+
+    shapes: tuple[int, ...] = (0, 1, 2, 3)
+    step_hz: float = 60.0
+    action_deg: float = 3.0
+    throw_distance: tuple[float, float] = (2.0, 3.0)
+    """From the head [m]."""
+    horizontal_speed: float = 2.0
+    throw_height: tuple[float, float] = (1.0, 2.0)
+    """Height of the throw's start above the floor [m]."""
+    azimuth_deg: float = 70.0
+    """Throws come from up to this angle left and right of straight ahead."""
+    reach: float = 0.75
+    """Arm reach from the shoulder [m] (35 + 25 cm arm, palm centre 6 cm into the 20 cm hand, minus margin)."""
+    min_reach: float = 0.3
+    route_max: float = 0.30
+    weights: tuple[float, float, float] = (-0.1, 0.35, 0.65)
+    joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
+    palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
+    """Half extents of the simple hand collider, a plate centred on the palm [m]."""
+    max_steps: int = 150
+    start_pose_deg: tuple[float, ...] = (20.0, 0.0, -60.0, -90.0, 0.0, 0.0, 0.0)
+    """Arm angles at reset (shoulder y, x, z, elbow y, z, wrist x, z): upper arm down, forearm forward."""
+    seed: int = 0
+
+
+class ReactiveEnv:
+    """num_envs reactive environments; torch tensors on the Warp device (zero-copy with the arm kernel)."""
+
+    def __init__(self, num_envs: int, device: str = "cpu", cfg: ReactiveConfig | None = None):
+        self.cfg = cfg if cfg is not None else ReactiveConfig()
+        c = self.cfg
+        self.arm = ArmSpec.load()
+        self.wp_device = wp.get_device(device)
+        self.device = wp.device_to_torch(self.wp_device)
+        self.num_envs = num_envs
+        self.num_actions = 7
+        self.max_episode_length = c.max_steps
+        self.dt = 1.0 / c.step_hz
+        self.fk = ArmFK(self.arm, num_envs, self.wp_device)
+        t = lambda x: torch.as_tensor(np.asarray(x), dtype=torch.float32, device=self.device)  # noqa: E731
+        self.qmin, self.qmax = t(self.arm.qmin), t(self.arm.qmax)
+        self.shoulder, self.head = t(self.arm.shoulder_pos), t(self.arm.head_pos)
+        self.g = t([0.0, -9.81, 0.0])
+        self.palm_centre = t(PALM_CENTRE)
+        self.palm_half = t(c.palm_half)
+        table = ObjectTable.load()
+        self.obj_radius = t([np.linalg.norm(s.size) if s.name != "capsule" else s.size[0] + s.size[1]
+                             for s in table.shapes])  # bounding radius per shape [m]
+        n = num_envs
+        self.q = torch.zeros(n, 7, device=self.device)
+        self._q_wp = wp.from_torch(self.q)
+        self.obj_pos = torch.zeros(n, 3, device=self.device)
+        self.obj_vel = torch.zeros(n, 3, device=self.device)
+        self.shape = torch.zeros(n, dtype=torch.long, device=self.device)
+        self.target = torch.zeros(n, 3, device=self.device)  # the point in reach each throw passes through
+        self.max_dist = torch.ones(n, device=self.device)
+        self._steps_t = torch.zeros(n, dtype=torch.long, device=self.device)
+        self.gen = torch.Generator(device=self.device).manual_seed(c.seed)
+        self.set_shapes(c.shapes)
+        self.obs_dim = 9 + 7 + 3 + 3 + 1 + 3 + 3 * ROUTE_POINTS + 6 + 3
+        self._obs = [torch.zeros(n, self.obs_dim, device=self.device) for _ in range(2)]
+        self._which = 0
+        self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
+        self._observe()
+
+    # --- VecEnv contract ---------------------------------------------------------------------
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        return self._steps_t
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        self._steps_t.copy_(value.to(self._steps_t.dtype))
+
+    def set_shapes(self, shapes) -> None:
+        shapes = tuple(int(s) for s in shapes)
+        if not shapes or any(s not in range(4) for s in shapes):
+            raise ValueError(f"shapes must be ids 0..3, not {shapes}")
+        self.cfg.shapes = shapes
+        self._allowed = torch.tensor(shapes, device=self.device)
+
+    def get_observations(self):
+        from tensordict import TensorDict
+
+        return TensorDict({"policy": self._obs[self._which]}, batch_size=[self.num_envs], device=self.device)
+
+    def step(self, actions: torch.Tensor):
+        c = self.cfg
+        if actions.shape != (self.num_envs, 7):
+            raise ValueError(f"actions must have shape ({self.num_envs}, 7), not {tuple(actions.shape)}")
+        q_old = self.q.clone()
+        dq = actions.clamp(-1.0, 1.0) * math.radians(c.action_deg)
+        self.q.copy_(torch.minimum(torch.maximum(self.q + dq, self.qmin), self.qmax))
+        moved = (self.q - q_old).abs()
+        # the object's flight over one step (exact for constant gravity)
+        self.obj_pos += self.obj_vel * self.dt + 0.5 * self.g * self.dt**2
+        self.obj_vel += self.g * self.dt
+        self._steps_t += 1
+        palm, normal = self._palm()
+        terms = self._rewards(moved, palm, normal)
+        w = c.weights
+        reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + terms[:, 3] + terms[:, 4]
+        terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
+        time_out = (self._steps_t >= self.max_episode_length) & ~terminated
+        done = terminated | time_out
+        finished = done.float().sum().clamp(min=1.0)
+        log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(TERMS)}
+        log["/episode/palm_hit"] = (terms[:, 3] > 0).float().sum() / finished
+        extras = {"time_outs": time_out.clone(), "log": log}
+        self._reset(done)
+        self._which = 1 - self._which
+        self._observe()
+        return self.get_observations(), reward, done.clone(), extras
+
+    def reset(self):
+        self._reset(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        self._observe()
+        return self.get_observations()
+
+    # --- physics and rewards -----------------------------------------------------------------
+    def _palm(self):
+        pos, rot = self.fk(self._q_wp)
+        wpos, wrot = wp.to_torch(pos), wp.to_torch(rot)
+        R = quat_matrix(wrot)
+        palm = wpos + (R @ self.palm_centre[:, None])[..., 0]
+        self._wrist_R = R
+        self._wrist_pos = wpos
+        return palm, R[:, :, 2]
+
+    def route(self, palm: torch.Tensor):
+        """The object's remaining ballistic path within the reach, as ROUTE_POINTS points (env, 5, 3),
+        and the palm's distance to the whole remaining path (env,) [m]."""
+        ts = torch.linspace(0.0, 2.0, 81, device=self.device)  # the next 2 s
+        path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
+        inside = (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
+        dist_route = (path - palm[:, None]).norm(dim=-1).min(dim=1).values
+        # 5 points evenly over the reachable section (the current position where none is reachable)
+        idx = torch.arange(len(ts), device=self.device).expand(self.num_envs, -1)
+        first = torch.where(inside, idx, len(ts)).min(dim=1).values
+        last = torch.where(inside, idx, -1).max(dim=1).values
+        none = first > last
+        first = torch.where(none, torch.zeros_like(first), first)
+        last = torch.where(none, torch.zeros_like(last), last)
+        frac = torch.linspace(0.0, 1.0, ROUTE_POINTS, device=self.device)
+        pick = (first[:, None] + (last - first)[:, None] * frac).round().long()
+        pts = torch.gather(path, 1, pick[..., None].expand(-1, -1, 3))
+        return pts, dist_route
+
+    def _rewards(self, moved, palm, normal):
+        c = self.cfg
+        dist = (self.obj_pos - palm).norm(dim=1)
+        js, je, jw = c.joint_weights
+        raw = js * moved[:, :3].sum(1) + je * moved[:, 3:5].sum(1) + jw * moved[:, 5:].sum(1)
+        r_disp = (1.0 - dist / self.max_dist).clamp(0.0, 1.0) * raw
+        _, dist_route = self.route(palm)
+        e3 = math.exp(3.0) - 1.0
+        r_route = torch.where(dist_route < c.route_max, (torch.exp(3.0 * (1.0 - dist_route / c.route_max)) - 1) / e3,
+                              torch.zeros_like(dist_route))
+        v = self.obj_vel / self.obj_vel.norm(dim=1, keepdim=True).clamp(min=1e-9)
+        angle = torch.rad2deg(torch.acos((v * normal).sum(1).clamp(-1.0, 1.0)))
+        r_forward = (torch.exp(3.0 * angle / 180.0) - 1.0) / e3
+        hit = self._palm_hit()
+        rel = self.obj_pos - self.shoulder
+        away = (rel * self.obj_vel).sum(1) > 0
+        out = ((rel.norm(dim=1) > c.reach) & away) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)
+        behind = rel[:, 2] < -0.05
+        r_hit = hit.float()
+        r_pos = torch.where(~hit & (out | behind), -torch.ones_like(dist), torch.zeros_like(dist))
+        return torch.stack([r_disp, r_route, r_forward, r_hit, r_pos], 1)
+
+    def _palm_hit(self) -> torch.Tensor:
+        """The object overlaps the palm plate: its distance to the plate is below its bounding radius
+        (exact for the sphere; conservative for the other shapes)."""
+        local = ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
+        nearest = torch.maximum(torch.minimum(local, self.palm_half), -self.palm_half)
+        return (local - nearest).norm(dim=1) < self.obj_radius[self.shape]
+
+    # --- resets and observations ---------------------------------------------------------------
+    def _reset(self, mask: torch.Tensor) -> None:
+        c, n = self.cfg, int(mask.sum())
+        if n == 0:
+            return
+        dev, g = self.device, self.gen
+        u = lambda *s: torch.rand(*s, generator=g, device=dev)  # noqa: E731
+        self.q[mask] = torch.deg2rad(torch.tensor(c.start_pose_deg, device=dev))
+        self._steps_t[mask] = 0
+        self.shape[mask] = self._allowed[(u(n) * len(self._allowed)).long().clamp(max=len(self._allowed) - 1)]
+        # a catchable target in reach, not at the character's bottom left (+x is its left)
+        target = torch.zeros(n, 3, device=dev)
+        todo = torch.ones(n, dtype=torch.bool, device=dev)
+        while todo.any():
+            k = int(todo.sum())
+            d = torch.nn.functional.normalize(torch.randn(k, 3, generator=g, device=dev), dim=1)
+            d[:, 2] = d[:, 2].abs() + 0.3  # in front
+            d = torch.nn.functional.normalize(d, dim=1)
+            r = c.min_reach + (c.reach * 0.9 - c.min_reach) * u(k)
+            cand = self.shoulder + d * r[:, None]
+            bottom_left = (cand[:, 0] > self.head[0]) & (cand[:, 1] < self.shoulder[1])
+            ok = ~bottom_left
+            idx = todo.nonzero()[:, 0][ok]
+            target[idx] = cand[ok]
+            todo[idx] = False
+        az = (2 * u(n) - 1) * math.radians(c.azimuth_deg)
+        dist = c.throw_distance[0] + (c.throw_distance[1] - c.throw_distance[0]) * u(n)
+        start = self.head.expand(n, 3).clone()
+        start[:, 0] += dist * torch.sin(az)
+        start[:, 2] += dist * torch.cos(az)
+        start[:, 1] = c.throw_height[0] + (c.throw_height[1] - c.throw_height[0]) * u(n)
+        flat = target - start
+        flat[:, 1] = 0
+        t = flat.norm(dim=1) / c.horizontal_speed
+        vel = (target - start) / t[:, None] - 0.5 * self.g * t[:, None]
+        self.obj_pos[mask] = start
+        self.obj_vel[mask] = vel
+        self.target[mask] = target
+        palm, _ = self._palm()
+        self.max_dist[mask] = (start - palm[mask]).norm(dim=1)
+
+    def _observe(self) -> None:
+        palm, normal = self._palm()
+        pts, _ = self.route(palm)
+        d = (pts - self.obj_pos[:, None]).norm(dim=-1)
+        near = d.topk(2, dim=1, largest=False).indices
+        nearest = torch.gather(pts, 1, near[..., None].expand(-1, -1, 3))
+        elbow = self.shoulder + (self._elbow_offset())
+        o = self._obs[self._which]
+        parts = [elbow - self.shoulder, self._wrist_pos - self.shoulder, palm - self.shoulder, self.q,
+                 self.obj_pos - self.shoulder, palm - self.shoulder, (self.obj_pos - palm).norm(dim=1, keepdim=True),
+                 self.obj_vel, (pts - self.shoulder).flatten(1), (nearest - self.shoulder).flatten(1), normal]
+        torch.cat(parts, dim=1, out=o)
+
+    def _elbow_offset(self) -> torch.Tensor:
+        """Elbow position relative to the shoulder from the three shoulder DOFs."""
+        R = torch.eye(3, device=self.device).expand(self.num_envs, 3, 3)
+        for k in range(3):
+            R = R @ axis_angle_matrix(torch.as_tensor(self.arm.dof_axis[k], dtype=torch.float32, device=self.device),
+                                      self.q[:, k])
+        return (R @ torch.as_tensor(self.arm.dof_offset[3], dtype=torch.float32, device=self.device)[:, None])[..., 0]
+
+
+def quat_matrix(q: torch.Tensor) -> torch.Tensor:
+    x, y, z, w = q.unbind(-1)
+    return torch.stack([
+        1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+        2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+        2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1).reshape(*q.shape[:-1], 3, 3)
+
+
+def axis_angle_matrix(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices (n, 3, 3) about a fixed unit axis by angles (n,) (Rodrigues)."""
+    K = torch.tensor([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]],
+                     device=angle.device)
+    s, c = torch.sin(angle)[:, None, None], torch.cos(angle)[:, None, None]
+    return torch.eye(3, device=angle.device) + s * K + (1 - c) * (K @ K)
