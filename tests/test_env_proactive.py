@@ -112,3 +112,17 @@ def test_curriculum_shapes_and_resets_only_of_finished_envs():
         raise AssertionError("an unknown shape id was accepted")
     except ValueError:
         pass
+
+
+def test_random_heuristic_brain_drives_the_environment():
+    from warp_hand.heuristics import RandomProactive
+
+    env = make(n=4, hand="soft")
+    brain = RandomProactive(seed=1)
+    obs = env.get_observations()["policy"]
+    a = brain(obs)
+    assert a.shape == (4, 17) and a.min() >= -1 and a.max() <= 1
+    assert torch.equal(RandomProactive(seed=1)(obs), a)  # seeded
+    for _ in range(30):
+        obs = env.step(brain(obs))[0]["policy"]
+    assert torch.isfinite(obs).all()
