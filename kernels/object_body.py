@@ -45,6 +45,17 @@ def clamp_coulomb(f: wp.vec3, n: wp.vec3, mu: float):
 
 
 @wp.func
+def soft_contact_matrix(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, mu: float, ct_max: float,
+                        h: float, m_eff: float):
+    """A_i and the spring force k pen of a soft point contact, each axis in series with the point's
+    own compliance h / m_eff."""
+    a_n = kn * h + dn
+    ct = friction_damping(u, n, pen, kn, dn, mu, ct_max)
+    sn = 1.0 / (1.0 + h * a_n / m_eff)
+    return contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / m_eff)), kn * pen * sn
+
+
+@wp.func
 def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
     """A += h J^T C J with J = [I, -S(r)]: blocks [[C, -C S], [S C, -S C S]]."""
     S = skew(r)
@@ -131,11 +142,9 @@ def object_step(
         n = soft_normal_in[e, i]
         r = soft_pos_in[e, i] - x
         wb = soft_vpred_in[e, i]
-        ct = friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max)
-        sn = 1.0 / (1.0 + h * a_n / soft_m_eff)
-        C = contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / soft_m_eff))
+        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
         A = add_contact(A, C, r, h)
-        g = C * wb + n * (kn * pen * sn)
+        g = C * wb + n * f0
         lin += g * h
         ang += wp.cross(r, g) * h
     rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
@@ -164,10 +173,8 @@ def object_step(
         n = soft_normal_in[e, i]
         r = soft_pos_in[e, i] - x
         wb = soft_vpred_in[e, i]
-        ct = friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max)
-        sn = 1.0 / (1.0 + h * a_n / soft_m_eff)
-        C = contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / soft_m_eff))
-        f = clamp_coulomb(n * (kn * pen * sn) - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
+        f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
         force += f
         torque += wp.cross(r, f)
         soft_force_out[e, i] = f

@@ -14,6 +14,15 @@ import warp as wp
 from .geometry import shape_sdf, shape_sdf_grad
 
 
+@wp.func
+def skin(b0: int, b1: int, w1: float, local0: wp.vec3, local1: wp.vec3, e: int,
+         body_pos: wp.array2d(dtype=wp.vec3), body_rot: wp.array2d(dtype=wp.quat)):
+    """Linear blend of a point's positions on its two bones; also returns them."""
+    x0 = body_pos[e, b0] + wp.quat_rotate(body_rot[e, b0], local0)
+    x1 = body_pos[e, b1] + wp.quat_rotate(body_rot[e, b1], local1)
+    return x0 * (1.0 - w1) + x1 * w1, x0, x1
+
+
 @wp.kernel
 def soft_predict(
     # model
@@ -52,11 +61,9 @@ def soft_predict(
     b0 = point_bone0[i]
     b1 = point_bone1[i]
     w1 = point_weight1[i]
-    x0 = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
-    x1 = body_pos_in[e, b1] + wp.quat_rotate(body_rot_in[e, b1], point_local1[i])
+    xr, x0, x1 = skin(b0, b1, w1, point_local0[i], point_local1[i], e, body_pos_in, body_rot_in)
     v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
     v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
-    xr = x0 * (1.0 - w1) + x1 * w1
     vr = v0 * (1.0 - w1) + v1 * w1
     x = soft_pos_in[e, i]
     v = soft_vel_in[e, i]
@@ -110,10 +117,7 @@ def soft_reset(
     e, i = wp.tid()
     if mask[e] == 0:
         return
-    b0 = point_bone0[i]
-    b1 = point_bone1[i]
-    w1 = point_weight1[i]
-    x0 = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
-    x1 = body_pos_in[e, b1] + wp.quat_rotate(body_rot_in[e, b1], point_local1[i])
-    soft_pos_out[e, i] = x0 * (1.0 - w1) + x1 * w1
+    xr, x0, x1 = skin(point_bone0[i], point_bone1[i], point_weight1[i], point_local0[i], point_local1[i], e,
+                      body_pos_in, body_rot_in)
+    soft_pos_out[e, i] = xr
     soft_vel_out[e, i] = wp.vec3()
