@@ -219,3 +219,28 @@ def proactive_sample(
     axis = wp.normalize(wp.vec3(wp.randf(state) - 0.5, wp.randf(state) - 0.5, wp.randf(state) - 0.5) + wp.vec3(1e-3))
     obj_rot_out[e] = wp.quat_from_axis_angle(axis, 6.2831853 * wp.randf(state))
     obj_omega_out[e] = wp.vec3(wp.randf(state) - 0.5, wp.randf(state) - 0.5, wp.randf(state) - 0.5) * 4.0
+
+
+@wp.kernel
+def flag_nonfinite_hand(
+    q: wp.array2d(dtype=float),
+    qd: wp.array2d(dtype=float),
+    obj_pos: wp.array(dtype=wp.vec3),
+    obj_vel: wp.array(dtype=wp.vec3),
+    bad_out: wp.array(dtype=int),
+):
+    """bad_out[e] = 1 where a joint or the object holds NaN or inf (bad_out zeroed before the launch)."""
+    e, l = wp.tid()
+    ok = wp.isfinite(q[e, l]) and wp.isfinite(qd[e, l])
+    if l == 0:
+        ok = ok and wp.isfinite(obj_pos[e]) and wp.isfinite(obj_vel[e])
+    if not ok:
+        bad_out[e] = 1
+
+
+@wp.kernel
+def flag_nonfinite_points(soft_pos: wp.array2d(dtype=wp.vec3), soft_vel: wp.array2d(dtype=wp.vec3),
+                          bad_out: wp.array(dtype=int)):
+    e, i = wp.tid()
+    if not (wp.isfinite(soft_pos[e, i]) and wp.isfinite(soft_vel[e, i])):
+        bad_out[e] = 1

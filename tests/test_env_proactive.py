@@ -126,3 +126,17 @@ def test_random_heuristic_brain_drives_the_environment():
     for _ in range(30):
         obs = env.step(brain(obs))[0]["policy"]
     assert torch.isfinite(obs).all()
+
+
+def test_a_nan_env_is_detected_reset_and_kept_out_of_the_batch():
+    env = make(n=4, hand="soft")
+    env.step(torch.zeros(4, 17))
+    q = env.sim.state.q.numpy()
+    q[2, 5] = float("nan")
+    env.sim.state.q.assign(q)
+    obs, rew, done, extras = env.step(torch.zeros(4, 17))
+    assert done[2] and not extras["time_outs"][2]
+    assert torch.isfinite(rew).all() and rew[2] == 0.0
+    assert extras["log"]["/episode/nonfinite_resets"] == 1.0
+    assert torch.isfinite(obs["policy"]).all()  # env 2 was reset to a fresh episode
+    assert np.isfinite(env.sim.state.q.numpy()).all() and np.isfinite(env.sim.state.soft_pos.numpy()).all()

@@ -17,7 +17,14 @@ import numpy as np
 import torch
 import warp as wp
 
-from warp_hand.kernels.proactive import proactive_actions, proactive_observe, proactive_rewards, proactive_sample
+from warp_hand.kernels.proactive import (
+    flag_nonfinite_hand,
+    flag_nonfinite_points,
+    proactive_actions,
+    proactive_observe,
+    proactive_rewards,
+    proactive_sample,
+)
 
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
@@ -109,6 +116,7 @@ class ProactiveEnv:
         self._time_out = wp.zeros(n, dtype=int, device=d)
         self._held = wp.zeros(n, dtype=int, device=d)
         self._done = wp.ones(n, dtype=int, device=d)
+        self._bad = wp.zeros(n, dtype=int, device=d)
         self._steps = wp.zeros(n, dtype=int, device=d)
         self._episode = wp.zeros(n, dtype=int, device=d)
         self._mask = wp.zeros(n, dtype=int, device=d)
@@ -165,15 +173,18 @@ class ProactiveEnv:
                   inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, *c.weights, s.wrist_pos,
                           s.wrist_rot, s.obj_pos, dv.touch_count, self._steps],
                   outputs=[self._terms, self._reward, self._terminated, self._time_out, self._held], device=m.device)
-        terms = wp.to_torch(self._terms).clone()
-        reward = wp.to_torch(self._reward).clone()
-        terminated = wp.to_torch(self._terminated).bool()
+        bad = self._check_finite()
+        terms = torch.nan_to_num(wp.to_torch(self._terms), nan=0.0, posinf=0.0, neginf=0.0)
+        reward = torch.where(bad, torch.zeros_like(terms[:, 0]), wp.to_torch(self._reward))
+        reward = torch.nan_to_num(reward, nan=0.0, posinf=0.0, neginf=0.0)
+        terminated = wp.to_torch(self._terminated).bool() | bad
         time_out = wp.to_torch(self._time_out).bool()
         done = terminated | time_out
         finished = done.float().sum().clamp(min=1.0)
         log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(TERMS)}
         log["/episode/held_at_end"] = (wp.to_torch(self._held).float().sum() / finished)
         log["/episode/dropped"] = (terminated.float().sum() / finished)
+        log["/episode/nonfinite_resets"] = bad.float().sum()
         extras = {"time_outs": time_out.clone(), "log": log}
         wp.to_torch(self._done).copy_(done.int())
         self._reset_done()
@@ -189,6 +200,18 @@ class ProactiveEnv:
         return self.get_observations()
 
     # --- internals -------------------------------------------------------------------------------
+    def _check_finite(self) -> torch.Tensor:
+        """Envs whose state holds NaN or inf (detected on the device); they are ended and reset, and their
+        reward is zeroed, so that they poison neither the batch nor the PPO update."""
+        m, s = self.model, self.sim.state
+        self._bad.zero_()
+        wp.launch(flag_nonfinite_hand, dim=(self.num_envs, m.num_links), inputs=[s.q, s.qd, s.obj_pos, s.obj_vel],
+                  outputs=[self._bad], device=m.device)
+        if m.num_points:
+            wp.launch(flag_nonfinite_points, dim=(self.num_envs, m.num_points), inputs=[s.soft_pos, s.soft_vel],
+                      outputs=[self._bad], device=m.device)
+        return wp.to_torch(self._bad).bool()
+
     def _reset_done(self) -> None:
         m, c = self.model, self.cfg
         wp.launch(proactive_sample, dim=self.num_envs,
