@@ -61,6 +61,41 @@ class ProactiveConfig:
     extra: dict = field(default_factory=dict)
 
 
+class ActionTable:
+    """Table 5.1 on the device: which DOF each of the 17 actions moves, add-absolute flags, clamps."""
+
+    def __init__(self, model):
+        spec = model.spec
+        link, add_abs, lo, hi, hi_link, hi_off = [], [], [], [], [], []
+        for a in spec.actions:
+            link.append(spec.link_index(a["dof"]))
+            add_abs.append(int(a["add_abs"]))
+            lo.append(math.radians(a["clamp"][0]))
+            bound = a["clamp"][1]
+            if isinstance(bound, str):  # "TMC.z+20": the upper bound follows another DOF
+                name, off = bound.split("+")
+                hi_link.append(spec.link_index(name))
+                hi_off.append(math.radians(float(off)))
+                hi.append(0.0)
+            else:
+                hi_link.append(-1)
+                hi_off.append(0.0)
+                hi.append(math.radians(bound))
+        d = model.device
+        self.num_actions = len(link)
+        self.num_envs = model.num_envs
+        self.device = d
+        self.arrays = [wp.array(link, dtype=int, device=d), wp.array(add_abs, dtype=int, device=d),
+                       wp.array(lo, dtype=float, device=d), wp.array(hi, dtype=float, device=d),
+                       wp.array(hi_link, dtype=int, device=d), wp.array(hi_off, dtype=float, device=d)]
+
+    def apply(self, actions: wp.array, q_target: wp.array, strength_deg: float) -> None:
+        """q_target += processed actions (env, 17), in place."""
+        wp.launch(proactive_actions, dim=self.num_envs,
+                  inputs=[*self.arrays, self.num_actions, math.radians(strength_deg), actions],
+                  outputs=[q_target], device=self.device)
+
+
 class ProactiveEnv:
     """num_envs proactive environments on one Warp device; torch tensors share its memory."""
 
@@ -76,37 +111,16 @@ class ProactiveEnv:
         substeps = int(round(1.0 / (c.decision_hz * m.params.dt)))
         self.sim = HandSim(m, substeps=substeps)
         self.max_episode_length = int(round(c.episode_s * c.decision_hz))
-        spec = m.spec
-        acts = spec.actions
-        self.num_actions = len(acts)
-        link, add_abs, lo, hi, hi_link, hi_off = [], [], [], [], [], []
-        for a in acts:
-            joint_dof = a["dof"]
-            link.append(spec.link_index(joint_dof))
-            add_abs.append(int(a["add_abs"]))
-            lo.append(math.radians(a["clamp"][0]))
-            bound = a["clamp"][1]
-            if isinstance(bound, str):  # "TMC.z+20": the upper bound follows another DOF
-                name, off = bound.split("+")
-                hi_link.append(spec.link_index(name))
-                hi_off.append(math.radians(float(off)))
-                hi.append(0.0)
-            else:
-                hi_link.append(-1)
-                hi_off.append(0.0)
-                hi.append(math.radians(bound))
+        self.actions_table = ActionTable(m)
+        self.num_actions = self.actions_table.num_actions
         d = m.device
-        self._act = dict(link=wp.array(link, dtype=int, device=d), add_abs=wp.array(add_abs, dtype=int, device=d),
-                         lo=wp.array(lo, dtype=float, device=d), hi=wp.array(hi, dtype=float, device=d),
-                         hi_link=wp.array(hi_link, dtype=int, device=d),
-                         hi_off=wp.array(hi_off, dtype=float, device=d))
         table = m.objects.shapes
         self._shape_size = wp.array(np.stack([s.size for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
         self._shape_mass = wp.array([s.mass for s in table], dtype=float, device=d)
         self._shape_inertia = wp.array(np.stack([s.inertia for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
         self.set_shapes(c.shapes)
         n = num_envs
-        self.obs_dim = 4 + 13 * m.num_bones + m.num_sensors + 13 + 6
+        self.obs_dim = self.obs_size(m)
         self._obs = [wp.zeros((n, self.obs_dim), dtype=float, device=d) for _ in range(2)]
         self._obs_t = [wp.to_torch(o) for o in self._obs]
         self._which = 0
@@ -130,6 +144,13 @@ class ProactiveEnv:
         self._actions_t = wp.to_torch(self._actions)
         self._reset_done()
         self._observe()
+
+    @staticmethod
+    def obs_size(model) -> int:
+        """Hand rotation (4), per bone position, rotation, velocity, angular velocity (13 each), the sensors,
+        the object relative to the palm (13: position, velocity, rotation, angular velocity), its distance,
+        shape id and one-hot shape (6)."""
+        return 4 + 13 * model.num_bones + model.num_sensors + 13 + 6
 
     @property
     def episode_length_buf(self) -> torch.Tensor:
@@ -161,11 +182,7 @@ class ProactiveEnv:
             raise ValueError(f"actions must have shape ({self.num_envs}, {self.num_actions}), "
                              f"not {tuple(actions.shape)}")
         self._actions_t.copy_(actions.detach())
-        wp.launch(proactive_actions, dim=self.num_envs,
-                  inputs=[self._act["link"], self._act["add_abs"], self._act["lo"], self._act["hi"],
-                          self._act["hi_link"], self._act["hi_off"], self.num_actions,
-                          math.radians(c.action_strength_deg), self._actions],
-                  outputs=[self.sim.control.q_target], device=m.device)
+        self.actions_table.apply(self._actions, self.sim.control.q_target, c.action_strength_deg)
         self.sim.step()
         self._steps_t += 1
         s, dv = self.sim.state, self.sim.derived

@@ -1,0 +1,53 @@
+"""The timing environment (Section 5.4) over frozen reactive and proactive brains."""
+import pytest
+import torch
+
+from warp_hand.envs.timing import TERMS, TimingConfig, TimingEnv
+from warp_hand.heuristics import MetaHeuristic, RandomProactive
+
+
+def still_arm(obs):
+    return torch.zeros(obs.shape[0], 7)
+
+
+def make(n=4, **kw):
+    return TimingEnv(n, still_arm, RandomProactive(), "cpu", TimingConfig(hand="skeleton", **kw))
+
+
+def test_contract_and_observations():
+    env = make()
+    obs = env.get_observations()["policy"]
+    assert obs.shape == (4, 12) and env.num_actions == 2 and torch.isfinite(obs).all()
+    kept = obs.clone()
+    obs2, rew, done, extras = env.step(torch.full((4, 2), -1.0))
+    assert torch.equal(obs, kept) and obs2["policy"].data_ptr() != obs.data_ptr()
+    assert set(extras["log"]) >= {f"/reward/{t}" for t in TERMS}
+    assert torch.allclose(obs2["policy"][:, 1], obs2["policy"][:, 2:5].norm(dim=1), atol=1e-5)  # distance
+
+
+def test_policies_of_the_wrong_size_are_refused():
+    with pytest.raises(ValueError, match="reactive policy"):
+        TimingEnv(2, lambda o: torch.zeros(o.shape[0], 5), RandomProactive(), "cpu", TimingConfig(hand="skeleton"))
+    with pytest.raises(ValueError, match="proactive policy"):
+        TimingEnv(2, still_arm, lambda o: torch.zeros(o.shape[0], 3), "cpu", TimingConfig(hand="skeleton"))
+
+
+def test_starting_the_proactive_brain_far_away_is_penalised():
+    env = make()
+    _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))  # the object is still 2-3 m away
+    assert done.all() and not extras["time_outs"].any()
+    assert extras["log"]["/reward/protime"] == -1.0
+
+
+def test_meta_heuristic_runs_the_whole_pipeline():
+    env = make(n=6)
+    meta = MetaHeuristic()
+    obs = env.get_observations()["policy"]
+    ended, started = 0, False
+    for _ in range(150):
+        td, rew, done, extras = env.step(meta(obs))
+        obs = td["policy"]
+        assert torch.isfinite(obs).all() and torch.isfinite(rew).all()
+        started |= bool(env.pro_on.any())
+        ended += int(done.sum())
+    assert ended > 0 and started

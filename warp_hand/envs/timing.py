@@ -1,0 +1,238 @@
+"""The timing environment (thesis Section 5.4): a meta brain decides when to start the reactive
+(arm) brain and when to start the proactive (finger) brain, both frozen.
+
+Objects are thrown from 2-3 m (the reactive environment's throws) at the physical hand of the
+proactive environment, whose wrist follows the kinematic arm. Batched over envs whose phases differ,
+so physics runs at 1 kHz for every env all the time (the thesis switched one env between 60 Hz and
+1 kHz to save CPU time; on a GPU the batch costs the same). One step of this environment is one arm
+tick of 17 substeps (58.8 Hz, the nearest whole number of milliseconds to the thesis's 60 Hz). A
+running proactive brain decides at the first tick at least 40 ms after its last decision (every 34
+or 51 ms, 25 Hz on average); in between its targets stand, as in the proactive environment.
+
+Actions (2): a value > 0 starts the reactive / the proactive brain (once; it then keeps running).
+Observations (12, Section 5.4): shape id, object-palm distance, object minus palm (wrist frame, 3),
+object velocity (3), reactive success (palm hit so far), proactive success (an inside sensor active),
+hand touch (distance < 15 cm), hand inside touch (distance < 5 cm).
+Rewards: r_step = 0.5 r_reactive + 0.5 r_proactive (each brain's step reward while it runs);
+terminal r_repos (-1: out of reach or behind the shoulder), r_protime (-1: the proactive brain
+started outside 16-24 cm of the palm, or the object hit the palm before it started) and r_prosteady
+(+1 if an inside sensor is active at the end of the proactive phase, else -1; the phase ends after
+hold_s or when the object is more than 24 cm away).
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+import warp as wp
+
+from warp_hand.kernels.proactive import proactive_observe, proactive_rewards
+
+from ..model import HandBuilder
+from ..scenarios import PALM_CENTRE
+from ..sim import HandSim
+from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
+from .reactive import ReactiveConfig, ReactiveEnv
+
+TERMS = ("reactive", "proactive", "repos", "protime", "prosteady")
+Policy = Callable[[torch.Tensor], torch.Tensor]
+
+
+@dataclass
+class TimingConfig:
+    hand: str = "soft"
+    shapes: tuple[int, ...] = (0, 1, 2, 3)
+    substeps_per_tick: int = 17
+    proactive_period_s: float = 0.040
+    start_window: tuple[float, float] = (0.16, 0.24)
+    hold_s: float = 1.0
+    max_s: float = 3.0
+    seed: int = 0
+
+
+class TimingEnv:
+    """Meta-brain environment over frozen reactive and proactive policies (any callables obs -> actions
+    with the right sizes, e.g. untrained networks or the heuristics)."""
+
+    def __init__(self, num_envs: int, reactive: Policy, proactive: Policy, device: str = "cpu",
+                 cfg: TimingConfig | None = None):
+        self.cfg = c = cfg if cfg is not None else TimingConfig()
+        self.num_envs = n = num_envs
+        self.num_actions = 2
+        self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed))
+        self.model = HandBuilder(c.hand).finalize(n, device)
+        self.sim = HandSim(self.model, substeps=c.substeps_per_tick)
+        self.device = self.reactive_env.device
+        self.tick = c.substeps_per_tick * self.model.params.dt
+        self.max_episode_length = int(round(c.max_s / self.tick))
+        self.reactive, self.proactive = reactive, proactive
+        # the proactive environment's action table and observations, on this env's sim
+        self._pro_actions = ActionTable(self.model)
+        self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
+        self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
+        self._check_policy(proactive, self.pro_obs_dim, 17, "proactive")
+        z = lambda dtype=torch.float32: torch.zeros(n, dtype=dtype, device=self.device)  # noqa: E731
+        self.re_on, self.pro_on = z(torch.bool), z(torch.bool)
+        self.pro_timer, self.pro_time = z(), z()
+        self.palm_hit, self.held = z(torch.bool), z(torch.bool)
+        self._steps_t = z(torch.long)
+        d = self.model.device
+        self._pro_obs = wp.zeros((n, self.pro_obs_dim), dtype=float, device=d)
+        self._pro_act = wp.zeros((n, 17), dtype=float, device=d)
+        self._pro_terms = [wp.zeros((n, 5), dtype=float, device=d), wp.zeros(n, dtype=float, device=d),
+                           wp.zeros(n, dtype=int, device=d), wp.zeros(n, dtype=int, device=d),
+                           wp.zeros(n, dtype=int, device=d)]
+        self.obs_dim = 12
+        self._obs = [torch.zeros(n, 12, device=self.device) for _ in range(2)]
+        self._which = 0
+        self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
+        self._observe()
+
+    @staticmethod
+    def _check_policy(policy, obs_dim, act_dim, name):
+        out = policy(torch.zeros(2, obs_dim))
+        if tuple(out.shape) != (2, act_dim):
+            raise ValueError(f"the {name} policy maps ({obs_dim},) observations to {tuple(out.shape[1:])} actions; "
+                             f"it must give ({act_dim},)")
+
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        return self._steps_t
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        self._steps_t.copy_(value.to(self._steps_t.dtype))
+
+    def get_observations(self):
+        from tensordict import TensorDict
+
+        return TensorDict({"policy": self._obs[self._which]}, batch_size=[self.num_envs], device=self.device)
+
+    # --- one tick --------------------------------------------------------------------------------
+    def step(self, actions: torch.Tensor):
+        c, re, sim = self.cfg, self.reactive_env, self.sim
+        if actions.shape != (self.num_envs, 2):
+            raise ValueError(f"actions must have shape ({self.num_envs}, 2), not {tuple(actions.shape)}")
+        self._sync_object_to_reactive()
+        palm, _ = re._palm()
+        dist = (re.obj_pos - palm).norm(dim=1)
+        starting = (actions[:, 1] > 0) & ~self.pro_on
+        r_protime = torch.where(starting & ((dist < c.start_window[0]) | (dist > c.start_window[1])), -1.0, 0.0)
+        self.re_on |= actions[:, 0] > 0
+        self.pro_on |= starting
+        self.pro_timer = torch.where(starting, torch.full_like(self.pro_timer, c.proactive_period_s), self.pro_timer)
+        # reactive brain: 3 degrees per tick on the arm, the wrist follows over the tick
+        with torch.no_grad():
+            re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * self.re_on[:, None]
+        q_old = re.q.clone()
+        re.q.copy_(torch.minimum(torch.maximum(re.q + re_act * np.radians(re.cfg.action_deg), re.qmin), re.qmax))
+        moved = (re.q - q_old).abs()
+        pos, rot = re.fk(re._q_wp)
+        sim.set_wrist_target(pos, rot, self.tick)
+        # proactive brain: decides when its 40 ms are up
+        decide = self.pro_on & (self.pro_timer >= c.proactive_period_s - 1e-9)
+        self._pro_observe()
+        with torch.no_grad():
+            pa = self.proactive(wp.to_torch(self._pro_obs)).clamp(-1, 1) * decide[:, None]
+        wp.to_torch(self._pro_act).copy_(pa)
+        self._pro_actions.apply(self._pro_act, sim.control.q_target, ProactiveConfig().action_strength_deg)
+        self.pro_timer = torch.where(decide, torch.zeros_like(self.pro_timer), self.pro_timer) + self.tick
+        self.pro_time += self.tick * self.pro_on
+        sim.step()
+        self._steps_t += 1
+        # rewards
+        self._sync_object_to_reactive()
+        palm, normal = re._palm()
+        re_terms = re._rewards(moved, palm, normal)
+        w = re.cfg.weights
+        r_re = (w[0] * re_terms[:, 0] + w[1] * re_terms[:, 1] + w[2] * re_terms[:, 2]) * self.re_on
+        pro_terms = self._pro_rewards()
+        pw = ProactiveConfig().weights
+        r_pro = (pw[0] * pro_terms[:, 0] + pw[1] * pro_terms[:, 1] + pw[2] * pro_terms[:, 2]) * self.pro_on
+        hit = re_terms[:, 3] > 0
+        self.palm_hit |= hit
+        r_protime = torch.where(hit & ~self.pro_on, -1.0, r_protime)
+        r_repos = torch.where(self.pro_on, torch.zeros_like(r_re), re_terms[:, 4])
+        inside = wp.to_torch(sim.derived.touch_count)[:, :2].sum(1) > 0
+        self.held = inside
+        dist = (re.obj_pos - palm).norm(dim=1)
+        pro_end = self.pro_on & ((self.pro_time >= c.hold_s) | (dist > c.start_window[1]))
+        r_steady = torch.where(pro_end, torch.where(inside, 1.0, -1.0), 0.0)
+        terms = torch.stack([r_re, r_pro, r_repos, r_protime, r_steady], 1)
+        reward = 0.5 * r_re + 0.5 * r_pro + r_repos + r_protime + r_steady
+        terminated = (r_repos != 0) | (r_protime != 0) | pro_end
+        time_out = (self._steps_t >= self.max_episode_length) & ~terminated
+        done = terminated | time_out
+        finished = done.float().sum().clamp(min=1.0)
+        log = {f"/reward/{k}": terms[:, i].mean() for i, k in enumerate(TERMS)}
+        log["/episode/held_at_end"] = (pro_end & inside).float().sum() / finished
+        extras = {"time_outs": time_out.clone(), "log": log}
+        self._reset(done)
+        self._which = 1 - self._which
+        self._observe()
+        return self.get_observations(), reward, done.clone(), extras
+
+    def reset(self):
+        self._reset(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        self._observe()
+        return self.get_observations()
+
+    # --- internals -------------------------------------------------------------------------------
+    def _sync_object_to_reactive(self) -> None:
+        self.reactive_env.obj_pos.copy_(wp.to_torch(self.sim.state.obj_pos))
+        self.reactive_env.obj_vel.copy_(wp.to_torch(self.sim.state.obj_vel))
+
+    def _pro_observe(self) -> None:
+        m, s, dv = self.model, self.sim.state, self.sim.derived
+        self.sim.sense(s)
+        wp.launch(proactive_observe, dim=self.num_envs,
+                  inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.pro_obs_dim, s.wrist_pos, s.wrist_rot,
+                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch, m.obj_shape, s.obj_pos,
+                          s.obj_rot, s.obj_vel, s.obj_omega], outputs=[self._pro_obs], device=m.device)
+
+    def _pro_rewards(self) -> torch.Tensor:
+        s, dv, pc = self.sim.state, self.sim.derived, ProactiveConfig()
+        wp.launch(proactive_rewards, dim=self.num_envs,
+                  inputs=[wp.vec3(*PALM_CENTRE), 1e9, 1 << 30, *pc.weights, s.wrist_pos, s.wrist_rot, s.obj_pos,
+                          dv.touch_count, wp.zeros(self.num_envs, dtype=int, device=self.model.device)],
+                  outputs=self._pro_terms, device=self.model.device)
+        return wp.to_torch(self._pro_terms[0])
+
+    def _reset(self, mask: torch.Tensor) -> None:
+        if not bool(mask.any()):
+            return
+        re, m = self.reactive_env, self.model
+        re._reset(mask)  # arm start pose and a new throw
+        shapes = re.shape.to(torch.int32)
+        table = m.objects.shapes
+        ids = wp.to_torch(m.obj_shape)
+        ids[mask] = shapes[mask]
+        for name, values in (("obj_size", [s.size for s in table]), ("obj_mass", [s.mass for s in table]),
+                             ("obj_inertia", [s.inertia for s in table])):
+            t = torch.as_tensor(np.asarray(values, dtype=np.float32), device=self.device)[re.shape]
+            wp.to_torch(getattr(m, name))[mask] = t[mask]
+        pos, rot = re.fk(re._q_wp)
+        n = self.num_envs
+        self.sim.reset(wp.from_torch(mask.to(torch.int32)), wp.zeros((n, m.num_links), dtype=float, device=m.device),
+                       pos, rot, wp.from_torch(re.obj_pos.contiguous(), dtype=wp.vec3),
+                       wp.array(np.tile([0, 0, 0, 1.0], (n, 1)).astype(np.float32), dtype=wp.quat, device=m.device),
+                       wp.from_torch(re.obj_vel.contiguous(), dtype=wp.vec3),
+                       wp.zeros(n, dtype=wp.vec3, device=m.device))
+        for t in (self.re_on, self.pro_on, self.palm_hit, self.held):
+            t[mask] = False
+        self.pro_timer[mask] = 0.0
+        self.pro_time[mask] = 0.0
+        self._steps_t[mask] = 0
+
+    def _observe(self) -> None:
+        re = self.reactive_env
+        self._sync_object_to_reactive()
+        palm, _ = re._palm()
+        rel = re.obj_pos - palm
+        dist = rel.norm(dim=1, keepdim=True)
+        local = (rel[:, None] @ re._wrist_R)[:, 0]
+        o = self._obs[self._which]
+        torch.cat([re.shape[:, None].float(), dist, local, re.obj_vel, self.palm_hit[:, None].float(),
+                   self.held[:, None].float(), (dist < 0.15).float(), (dist < 0.05).float()], dim=1, out=o)
