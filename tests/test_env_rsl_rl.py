@@ -2,10 +2,13 @@
 import copy
 
 import pytest
+import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
 from warp_hand.envs.reactive import ReactiveEnv
+from warp_hand.envs.timing import TimingConfig, TimingEnv
+from warp_hand.heuristics import RandomProactive
 
 CFG = {"num_steps_per_env": 4, "save_interval": 50, "obs_groups": {"actor": ["policy"], "critic": ["policy"]},
        "algorithm": {"class_name": "PPO", "num_learning_epochs": 3, "num_mini_batches": 2, "gamma": 0.9, "lam": 0.95,
@@ -16,7 +19,10 @@ CFG = {"num_steps_per_env": 4, "save_interval": 50, "obs_groups": {"actor": ["po
 
 
 @pytest.mark.parametrize("make", [lambda: ProactiveEnv(4, "cpu", ProactiveConfig(hand="skeleton")),
-                                  lambda: ReactiveEnv(4)], ids=["proactive", "reactive"])
+                                  lambda: ReactiveEnv(4),
+                                  lambda: TimingEnv(4, lambda o: torch.zeros(o.shape[0], 7), RandomProactive(), "cpu",
+                                                    TimingConfig(hand="soft"))],
+                         ids=["proactive", "reactive", "timing"])
 def test_rsl_rl_ppo_runs_on_the_env(make):
     env = make()
     runner = OnPolicyRunner(env, copy.deepcopy(CFG), log_dir=None, device="cpu")
