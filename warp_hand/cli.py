@@ -30,6 +30,9 @@ def main(argv: list[str] | None = None) -> int:
     from .inspect_cmd import add_parser as add_inspect
 
     add_inspect(sub)
+    from warp_hand.train.cli import add_parser as add_train
+
+    add_train(sub)
     sub.add_parser("bench", help="benchmark the simulator (see `warp-hand bench --help`)", add_help=False)
     if argv and argv[0] == "bench":
         from warp_hand.kernels.bench import main as bench_main
@@ -47,6 +50,13 @@ def main(argv: list[str] | None = None) -> int:
         from .throw_demo import main_throw
 
         return main_throw(a)
+    if a.command == "train":
+        err = _device_ok(a.device)
+        if err:
+            p.error(err)
+        from warp_hand.train.cli import run as run_train
+
+        return run_train(a, p.error)
     if a.command == "inspect":
         from .inspect_cmd import InspectError, check_args, run_inspect
 

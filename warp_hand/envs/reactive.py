@@ -101,11 +101,17 @@ class ReactiveEnv:
         self._steps_t = torch.zeros(n, dtype=torch.long, device=self.device)
         self.gen = torch.Generator(device=self.device).manual_seed(c.seed)
         self.set_shapes(c.shapes)
-        self.obs_dim = 9 + 7 + 3 + 3 + 1 + 3 + 3 * ROUTE_POINTS + 6 + 3
+        self.obs_dim = self.obs_size()
         self._obs = [torch.zeros(n, self.obs_dim, device=self.device) for _ in range(2)]
         self._which = 0
         self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
         self._observe()
+
+    @staticmethod
+    def obs_size() -> int:
+        """Elbow, wrist and palm positions (9), the 7 angles, object and palm positions (6), their distance,
+        the object's velocity, the 5-point route (15), its 2 points nearest the object (6), the palm normal."""
+        return 9 + 7 + 3 + 3 + 1 + 3 + 3 * ROUTE_POINTS + 6 + 3
 
     # --- VecEnv contract ---------------------------------------------------------------------
     @property

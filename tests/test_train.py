@@ -1,0 +1,87 @@
+"""Two-iteration trainings of each learner on the CPU: checkpoints load and resume, the curriculum
+state round-trips, bad checkpoints and configs are clear errors."""
+import json
+
+import pytest
+import torch
+
+from warp_hand.train.config import default_config, load_overrides
+from warp_hand.train.curriculum import LESSONS, ShapeCurriculum
+from warp_hand.train.run import CheckpointError, read_checkpoint, train
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    root = tmp_path_factory.mktemp("runs")
+    out = {}
+    out["reactive"] = train("reactive", str(root / "reactive"), num_envs=4, max_iterations=2, progress=False)
+    out["proactive"] = train("proactive", str(root / "proactive"), num_envs=4, max_iterations=2, hand="skeleton",
+                             curriculum_starts=(1, 2, 5), progress=False)
+    out["timing"] = train("timing", str(root / "timing"), num_envs=4, max_iterations=2, hand="skeleton",
+                          policies={"reactive": str(root / "reactive" / "policy.pt"),
+                                    "proactive": str(root / "proactive" / "policy.pt")}, progress=False)
+    return root, out
+
+
+@pytest.mark.parametrize("learner", ["reactive", "proactive", "timing"])
+def test_two_iterations_write_a_checkpoint_and_policy(trained, learner):
+    root, out = trained
+    d = root / learner
+    assert (d / "latest.pt").exists() and (d / "policy.pt").exists() and not list(d.glob("*.part"))
+    infos = read_checkpoint(str(d / "latest.pt"), learner)
+    assert infos["meta"]["learner"] == learner
+    summary = json.loads((d / "policy.json").read_text())
+    assert summary["iterations"] == 2
+    policy = torch.jit.load(str(d / "policy.pt"))
+    assert policy(torch.zeros(3, summary["obs_dim"])).shape == (3, summary["num_actions"])
+    assert list(d.glob("events.out.tfevents*"))  # TensorBoard log
+
+
+def test_resume_continues_with_the_same_curriculum_lesson(trained):
+    root, _ = trained
+    ckpt = root / "proactive" / "latest.pt"
+    state = read_checkpoint(str(ckpt), "proactive")["curriculum"]
+    assert state["lesson"] == 2  # starts (1, 2, 5): after iteration 2 the capsule has joined
+    summary = train("proactive", str(root / "proactive"), num_envs=4, max_iterations=1, resume=str(ckpt),
+                    progress=False)
+    assert summary["start_iteration"] == 2 and summary["iterations"] == 3
+    assert summary["curriculum"]["lesson"] == 2 and summary["hand"] == "skeleton"
+
+
+def test_curriculum_state_round_trips():
+    c = ShapeCurriculum(starts=(3, 6, 9))
+    assert c.shapes() == LESSONS[0]
+    assert c.update(7) and c.lesson == 2
+    c2 = ShapeCurriculum.from_state(json.loads(json.dumps(c.state_dict())))
+    assert c2 == c and c2.shapes() == (0, 1, 2)
+
+
+def test_bad_checkpoints_and_configs_are_clear_errors(trained, tmp_path):
+    root, _ = trained
+    broken = tmp_path / "broken.pt"
+    broken.write_bytes((root / "reactive" / "latest.pt").read_bytes()[:100])
+    with pytest.raises(CheckpointError, match="cannot be read"):
+        read_checkpoint(str(broken), "reactive")
+    with pytest.raises(CheckpointError, match="of the reactive learner"):
+        read_checkpoint(str(root / "reactive" / "latest.pt"), "proactive")
+    with pytest.raises(CheckpointError, match="not found"):
+        read_checkpoint(str(tmp_path / "missing.pt"), "reactive")
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text('{"learning_rate": 1e-3, "hidden": 16}')
+    c = load_overrides(default_config("reactive"), str(cfg))
+    assert c.learning_rate == 1e-3 and c.hidden == 16 and c.entropy_coef == 0.001
+    cfg.write_text('{"learnig_rate": 1e-3}')
+    with pytest.raises(ValueError, match="unknown setting 'learnig_rate'"):
+        load_overrides(default_config("reactive"), str(cfg))
+    cfg.write_text('{"hidden": "big"}')
+    with pytest.raises(ValueError, match="hidden must be int"):
+        load_overrides(default_config("reactive"), str(cfg))
+    with pytest.raises(ValueError, match="needs --reactive-policy"):
+        train("timing", str(tmp_path / "t"), num_envs=2, max_iterations=1, progress=False)
+
+
+def test_table_6_1_defaults():
+    for learner, hidden, beta in (("proactive", 256, 0.01), ("reactive", 64, 0.001), ("timing", 32, 0.01)):
+        c = default_config(learner)
+        assert (c.hidden, c.entropy_coef, c.gamma, c.lam, c.clip_param, c.learning_rate, c.num_learning_epochs,
+                c.num_layers, c.obs_normalization) == (hidden, beta, 0.9, 0.95, 0.2, 5e-4, 3, 2, True)

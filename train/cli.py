@@ -1,0 +1,46 @@
+"""Argument parsing of `warp-hand train`."""
+from __future__ import annotations
+
+from .config import LEARNERS
+
+
+def add_parser(sub) -> None:
+    t = sub.add_parser("train", help="train a brain with PPO (writes TensorBoard logs, checkpoints, policy.pt)",
+                       description=__import__("warp_hand.train.run", fromlist=["x"]).__doc__)
+    t.add_argument("learner", choices=LEARNERS)
+    t.add_argument("--out", default=None, help="output folder (default runs/<learner>)")
+    t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
+    t.add_argument("--num-envs", type=int, default=64)
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--max-iterations", type=int, default=100)
+    t.add_argument("--resume", default=None, metavar="CHECKPOINT",
+                   help="continue from a checkpoint (e.g. OUT/latest.pt)")
+    t.add_argument("--config", default=None, metavar="FILE", help="JSON file overriding PPO settings (train/config.py)")
+    t.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    t.add_argument("--curriculum", default="100,200,300", help="iterations at which cube, capsule, prism join "
+                                                                "(proactive), default 100,200,300")
+    t.add_argument("--reactive-policy", default=None, help="policy.pt of the reactive brain (timing learner)")
+    t.add_argument("--proactive-policy", default=None, help="policy.pt of the proactive brain (timing learner)")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run(a, error) -> int:
+    from .run import CheckpointError, train
+
+    if a.num_envs < 1 or a.max_iterations < 1:
+        error("--num-envs and --max-iterations must be at least 1")
+    try:
+        starts = tuple(int(x) for x in a.curriculum.split(","))
+    except ValueError:
+        error(f"--curriculum must be three comma-separated iterations, not {a.curriculum!r}")
+    if len(starts) != 3 or list(starts) != sorted(starts) or min(starts) < 0:
+        error(f"--curriculum must be three increasing iterations, not {a.curriculum!r}")
+    try:
+        summary = train(a.learner, a.out or f"runs/{a.learner}", a.device, a.num_envs, a.seed, a.max_iterations,
+                        a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy},
+                        starts, progress=not a.no_progress)
+    except (CheckpointError, ValueError) as exc:
+        error(str(exc))
+    print(f"trained {summary['learner']} for {summary['iterations']} iterations ({summary['env_steps']:,} env-steps "
+          f"in {summary['wall_s']:.1f} s); wrote {a.out or 'runs/' + a.learner}/policy.pt")
+    return 0

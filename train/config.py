@@ -1,0 +1,86 @@
+"""PPO settings of the three learners (thesis Table 6.1), as rsl-rl runner configurations."""
+from __future__ import annotations
+
+import copy
+import json
+from dataclasses import asdict, dataclass, field, fields
+
+LEARNERS = ("reactive", "proactive", "timing")
+
+
+@dataclass
+class PPOConfig:
+    """One learner's PPO and rollout settings. Defaults from Table 6.1 where it gives them."""
+
+    gamma: float = 0.9
+    lam: float = 0.95
+    clip_param: float = 0.2
+    learning_rate: float = 5e-4
+    num_learning_epochs: int = 3
+    hidden: int = 256
+    """Units in each of the 2 hidden layers (Table 6.1: 256 proactive, 64 reactive, 32 timing)."""
+    num_layers: int = 2
+    entropy_coef: float = 0.01
+    """Table 6.1's beta: 0.01 proactive, 0.001 reactive, 0.01 timing."""
+    obs_normalization: bool = True
+    num_steps_per_env: int = 24
+    """Rollout length per env and iteration (ours: Table 6.1's buffer sizes are for one CPU env)."""
+    num_mini_batches: int = 4
+    max_grad_norm: float = 1.0
+    schedule: str = "fixed"
+    checkpoint_every: int = 50
+    """Iterations between checkpoints."""
+    extra: dict = field(default_factory=dict)
+
+    def rsl_rl(self) -> dict:
+        mlp = {"class_name": "MLPModel", "hidden_dims": [self.hidden] * self.num_layers,
+               "obs_normalization": self.obs_normalization}
+        return {
+            "num_steps_per_env": self.num_steps_per_env,
+            "save_interval": self.checkpoint_every,
+            "obs_groups": {"actor": ["policy"], "critic": ["policy"]},
+            "algorithm": {"class_name": "PPO", "num_learning_epochs": self.num_learning_epochs,
+                          "num_mini_batches": self.num_mini_batches, "clip_param": self.clip_param,
+                          "gamma": self.gamma, "lam": self.lam, "entropy_coef": self.entropy_coef,
+                          "learning_rate": self.learning_rate, "max_grad_norm": self.max_grad_norm,
+                          "schedule": self.schedule},
+            "actor": {**copy.deepcopy(mlp), "distribution_cfg": {"class_name": "GaussianDistribution"}},
+            "critic": copy.deepcopy(mlp),
+        }
+
+
+def default_config(learner: str) -> PPOConfig:
+    if learner == "proactive":
+        return PPOConfig(hidden=256, entropy_coef=0.01)
+    if learner == "reactive":
+        return PPOConfig(hidden=64, entropy_coef=0.001)
+    if learner == "timing":
+        return PPOConfig(hidden=32, entropy_coef=0.01)
+    raise ValueError(f"unknown learner {learner!r}; choose one of {', '.join(LEARNERS)}")
+
+
+def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
+    """Override fields from a JSON file {field: value}; unknown keys and wrong types are errors."""
+    if path is None:
+        return cfg
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+    except FileNotFoundError:
+        raise ValueError(f"config file {path!r} not found") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"config file {path!r} is not valid JSON: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ValueError(f"config file {path!r} must hold a JSON object of settings")
+    known = {f.name: f for f in fields(PPOConfig)}
+    values = asdict(cfg)
+    for key, value in doc.items():
+        if key not in known:
+            raise ValueError(f"config file {path!r}: unknown setting {key!r}; known: {', '.join(sorted(known))}")
+        want = type(values[key])
+        if want is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, want) or (want is int and isinstance(value, bool)):
+            raise ValueError(f"config file {path!r}: {key} must be {want.__name__}, not {value!r}")
+        values[key] = value
+    return PPOConfig(**values)

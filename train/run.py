@@ -1,0 +1,172 @@
+"""`warp-hand train reactive|proactive|timing`: PPO (rsl-rl) on the batched environments.
+
+Writes into --out: TensorBoard logs (every reward term, episode length, success, curriculum lesson,
+env-steps/s), checkpoints model_<it>.pt and latest.pt (written atomically: a .part file, then a
+rename), and at the end policy.pt (TorchScript, obs -> actions) with policy.json describing it.
+A killed run resumes from latest.pt with --resume, curriculum lesson included.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import torch
+from rsl_rl.runners import OnPolicyRunner
+
+from .config import default_config, load_overrides
+from .curriculum import ShapeCurriculum
+
+FORMAT_VERSION = 1
+
+
+class CheckpointError(ValueError):
+    pass
+
+
+class Runner(OnPolicyRunner):
+    """rsl-rl's runner with atomic checkpoints that carry our metadata and the curriculum state."""
+
+    meta: dict
+    curriculum: ShapeCurriculum | None
+
+    def save(self, path: str, infos: dict | None = None) -> None:
+        saved = self.alg.save()
+        saved["iter"] = self.current_learning_iteration
+        saved["infos"] = {"format": FORMAT_VERSION, "meta": self.meta,
+                          "curriculum": self.curriculum.state_dict() if self.curriculum else None}
+        for target in (path, os.path.join(os.path.dirname(path), "latest.pt")):
+            tmp = target + ".part"
+            torch.save(saved, tmp)
+            os.replace(tmp, target)
+
+
+def read_checkpoint(path: str, learner: str) -> dict:
+    """A checkpoint's infos, checked: readable, our format, the same learner."""
+    try:
+        d = torch.load(path, weights_only=False, map_location="cpu")
+    except FileNotFoundError:
+        raise CheckpointError(f"checkpoint {path!r} not found") from None
+    except Exception as exc:  # truncated or not a torch file
+        raise CheckpointError(f"checkpoint {path!r} cannot be read ({type(exc).__name__}: {exc})") from None
+    infos = d.get("infos") if isinstance(d, dict) else None
+    if not isinstance(infos, dict) or infos.get("format") != FORMAT_VERSION:
+        raise CheckpointError(f"checkpoint {path!r} is not a warp-hand checkpoint of format {FORMAT_VERSION}")
+    if infos["meta"]["learner"] != learner:
+        raise CheckpointError(f"checkpoint {path!r} is of the {infos['meta']['learner']} learner, not {learner}")
+    return infos
+
+
+def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
+    """A TorchScript policy file, checked to map (obs_dim,) to (num_actions,)."""
+    try:
+        policy = torch.jit.load(path, map_location="cpu")
+    except Exception as exc:
+        raise CheckpointError(f"{name} policy {path!r} cannot be loaded ({type(exc).__name__})") from None
+    policy.eval()
+    with torch.no_grad():
+        try:
+            out = policy(torch.zeros(1, obs_dim))
+        except Exception:
+            raise CheckpointError(f"{name} policy {path!r} does not take {obs_dim} observations") from None
+    if tuple(out.shape) != (1, num_actions):
+        raise CheckpointError(f"{name} policy {path!r} gives {tuple(out.shape[1:])} actions, not ({num_actions},)")
+
+    def act(obs: torch.Tensor) -> torch.Tensor:
+        with torch.no_grad():
+            return policy(obs.to("cpu")).to(obs.device)
+
+    return act
+
+
+def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict):
+    if learner == "reactive":
+        from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
+
+        return ReactiveEnv(num_envs, device, ReactiveConfig(seed=seed))
+    if learner == "proactive":
+        from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
+
+        return ProactiveEnv(num_envs, device, ProactiveConfig(hand=hand, seed=seed, shapes=curriculum.shapes()))
+    from warp_hand.envs.proactive import ProactiveEnv
+    from warp_hand.envs.reactive import ReactiveEnv
+    from warp_hand.envs.timing import TimingConfig, TimingEnv
+    from warp_hand.model import HandBuilder
+
+    if not policies.get("reactive") or not policies.get("proactive"):
+        raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
+    probe = HandBuilder(hand).finalize(1, "cpu")
+    reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
+    proactive = load_policy(policies["proactive"], ProactiveEnv.obs_size(probe), 17, "proactive")
+    return TimingEnv(num_envs, reactive, proactive, device, TimingConfig(hand=hand, seed=seed))
+
+
+def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed: int = 0, max_iterations: int = 100,
+          resume: str | None = None, config: str | None = None, hand: str = "soft", policies: dict | None = None,
+          curriculum_starts: tuple[int, ...] = (100, 200, 300), progress: bool = True) -> dict:
+    """Train one learner; returns a summary (also written to out/policy.json)."""
+    cfg = load_overrides(default_config(learner), config)
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if not os.access(out_dir, os.W_OK):
+        raise ValueError(f"--out {out!r} is not writable")
+    torch.manual_seed(seed)
+    curriculum = ShapeCurriculum(starts=tuple(curriculum_starts)) if learner == "proactive" else None
+    infos = None
+    if resume:
+        infos = read_checkpoint(resume, learner)
+        if curriculum is not None and infos["curriculum"]:
+            curriculum = ShapeCurriculum.from_state(infos["curriculum"])
+        hand = infos["meta"]["hand"]
+    env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {})
+    meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
+            "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs}
+    torch_device = str(env.device)
+    runner = Runner(env, cfg.rsl_rl(), log_dir=str(out_dir), device=torch_device)
+    runner.meta, runner.curriculum = meta, curriculum
+    if resume:
+        if infos["meta"]["obs_dim"] != env.obs_dim or infos["meta"]["num_actions"] != env.num_actions:
+            raise CheckpointError(f"checkpoint {resume!r} has {infos['meta']['obs_dim']} observations and "
+                                  f"{infos['meta']['num_actions']} actions; this env has {env.obs_dim} and "
+                                  f"{env.num_actions}")
+        runner.load(resume, map_location=torch_device)
+    start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
+    steps_per_it = cfg.num_steps_per_env * num_envs
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=max_iterations, desc=f"train {learner}", unit="it", dynamic_ncols=True)
+    t_last = [time.perf_counter()]
+
+    def on_iteration(r, it, loss, stats):
+        now = time.perf_counter()
+        rate = steps_per_it / max(now - t_last[0], 1e-9)
+        t_last[0] = now
+        writer = r.logger.writer
+        if writer is not None:
+            writer.add_scalar("Perf/env_steps_per_s", rate, it)
+            if curriculum is not None:
+                writer.add_scalar("Curriculum/lesson", curriculum.lesson, it)
+        if curriculum is not None and curriculum.update(it + 1):
+            env.set_shapes(curriculum.shapes())
+        if bar is not None:
+            bar.set_postfix(env_steps_s=f"{rate:,.0f}", lesson=curriculum.lesson if curriculum else "-")
+            bar.update(1)
+
+    runner.iteration_callbacks.append(on_iteration)
+    t0 = time.perf_counter()
+    runner.learn(max_iterations)
+    wall = time.perf_counter() - t0
+    if bar is not None:
+        bar.close()
+    runner.save(str(out_dir / f"model_{runner.current_learning_iteration}.pt"))
+    runner.export_policy_to_jit(str(out_dir), "policy.pt")
+    summary = {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
+               "env_steps": steps_per_it * max_iterations, "wall_s": wall,
+               "curriculum": curriculum.state_dict() if curriculum else None}
+    tmp = out_dir / "policy.json.part"
+    tmp.write_text(json.dumps(summary, indent=1))
+    os.replace(tmp, out_dir / "policy.json")
+    return summary
