@@ -4,7 +4,6 @@ import json
 
 import pytest
 import torch
-
 from warp_hand.train.config import default_config, load_overrides
 from warp_hand.train.curriculum import LESSONS, ShapeCurriculum
 from warp_hand.train.run import CheckpointError, read_checkpoint, train
