@@ -82,3 +82,15 @@ def test_reward_terms():
     env.obj_pos[:] = palm
     terms = env._rewards(torch.zeros(2, 7), palm, normal)
     assert torch.all(terms[:, 3] == 1.0) and torch.all(terms[:, 4] == 0.0)
+
+
+def test_reset_of_a_subset_keeps_the_other_throws():
+    env = ReactiveEnv(32, cfg=ReactiveConfig(seed=5))
+    for _ in range(200):
+        target = env.target.clone()
+        _, _, done, _ = env.step(torch.zeros(32, 7))
+        assert torch.equal(env.target[~done], target[~done])
+        if done.any() and (~done).any():
+            assert not torch.equal(env.target[done], target[done])
+            return
+    raise AssertionError("no step ended some envs but not others")

@@ -51,3 +51,17 @@ def test_meta_heuristic_runs_the_whole_pipeline():
         started |= bool(env.pro_on.any())
         ended += int(done.sum())
     assert ended > 0 and started
+
+
+def test_with_no_brain_started_only_the_terminal_terms_pay():
+    """Hand-computed case: with both start signals off no brain runs, so r_step = 0; an episode ends with
+    r_repos = -1 (the throw passes out of reach) or a time-out with reward 0."""
+    env = make(n=6)
+    ended = 0
+    for _ in range(250):
+        _, rew, done, extras = env.step(torch.full((6, 2), -1.0))
+        assert torch.all(rew[~done] == 0.0)
+        tout = extras["time_outs"]
+        assert torch.all(rew[done & ~tout] == -1.0) and torch.all(rew[tout] == 0.0)
+        ended += int(done.sum())
+    assert ended >= 6

@@ -21,7 +21,7 @@ def test_sensor_layout_of_figure_5_4():
 def test_each_sensor_fires_exactly_when_the_object_overlaps_it():
     """Env 2k puts a sphere's surface 0.8 radius from sensor k (must fire), env 2k+1 at 1.2 radius (must not);
     the sphere comes from outside the hand along the line from the bone axis through the sensor."""
-    for shape in ("sphere", "cube"):
+    for shape in ("sphere", "cube", "capsule", "prism"):
         builder = HandBuilder("skeleton")
         sensors = builder.sensors
         n = 2 * sensors.num_sensors
@@ -30,7 +30,9 @@ def test_each_sensor_fires_exactly_when_the_object_overlaps_it():
         model.set_object_shapes(np.full(n, obj.id))
         sim = HandSim(model, substeps=1)
         pos, rot = host_fk(model.spec)
-        half = obj.size[0]  # sphere radius; cube half extent (a face points at the sensor)
+        # the object's extent toward the sensor: the radius of the sphere and capsule (its axis, local y, lies
+        # across), the half extent along local z of the boxes (a face points at the sensor)
+        half = obj.size[2] if shape in ("cube", "prism") else obj.size[0]
         centres = np.zeros((n, 3))
         rots = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
         for k in range(sensors.num_sensors):
@@ -41,7 +43,7 @@ def test_each_sensor_fires_exactly_when_the_object_overlaps_it():
             out = (x - axis_pt) / np.linalg.norm(x - axis_pt)
             for j, f in enumerate((0.8, 1.2)):
                 centres[2 * k + j] = x + out * (half + f * sensors.radius)
-                if shape == "cube":  # turn the cube so that its +z face points back at the sensor
+                if shape != "sphere":  # turn the object so that its local +z points back at the sensor
                     z = -out
                     xa = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0.0, 0.0], z)
                     xa /= np.linalg.norm(xa)
