@@ -29,6 +29,7 @@ from warp_hand.kernels.proactive import (
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
+from .common import step_extras
 
 TERMS = ("inside", "thumb", "outside", "distance", "steady")
 
@@ -197,12 +198,9 @@ class ProactiveEnv:
         terminated = wp.to_torch(self._terminated).bool() | bad
         time_out = wp.to_torch(self._time_out).bool()
         done = terminated | time_out
-        finished = done.float().sum().clamp(min=1.0)
-        log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(TERMS)}
-        log["/episode/held_at_end"] = (wp.to_torch(self._held).float().sum() / finished)
-        log["/episode/dropped"] = (terminated.float().sum() / finished)
-        log["/episode/nonfinite_resets"] = bad.float().sum()
-        extras = {"time_outs": time_out.clone(), "log": log}
+        extras = step_extras(terms, TERMS, done, time_out,
+                             {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated})
+        extras["log"]["/episode/nonfinite_resets"] = bad.float().sum()
         wp.to_torch(self._done).copy_(done.int())
         self._reset_done()
         self._which = 1 - self._which

@@ -34,6 +34,7 @@ import warp as wp
 from ..arm import ArmFK, ArmSpec
 from ..objects import ObjectTable
 from ..scenarios import PALM_CENTRE
+from .common import step_extras
 
 TERMS = ("disp", "route", "forward", "palm_hit", "pos")
 ROUTE_POINTS = 5
@@ -153,10 +154,7 @@ class ReactiveEnv:
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         time_out = (self._steps_t >= self.max_episode_length) & ~terminated
         done = terminated | time_out
-        finished = done.float().sum().clamp(min=1.0)
-        log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(TERMS)}
-        log["/episode/palm_hit"] = (terms[:, 3] > 0).float().sum() / finished
-        extras = {"time_outs": time_out.clone(), "log": log}
+        extras = step_extras(terms, TERMS, done, time_out, {"palm_hit": terms[:, 3] > 0})
         self._reset(done)
         self._which = 1 - self._which
         self._observe()

@@ -33,6 +33,7 @@ from warp_hand.kernels.proactive import proactive_observe, proactive_rewards
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
+from .common import step_extras
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
 from .reactive import ReactiveConfig, ReactiveEnv
 
@@ -165,10 +166,7 @@ class TimingEnv:
         terminated = (r_repos != 0) | (r_protime != 0) | pro_end
         time_out = (self._steps_t >= self.max_episode_length) & ~terminated
         done = terminated | time_out
-        finished = done.float().sum().clamp(min=1.0)
-        log = {f"/reward/{k}": terms[:, i].mean() for i, k in enumerate(TERMS)}
-        log["/episode/held_at_end"] = (pro_end & inside).float().sum() / finished
-        extras = {"time_outs": time_out.clone(), "log": log}
+        extras = step_extras(terms, TERMS, done, time_out, {"held_at_end": pro_end & inside})
         self._reset(done)
         self._which = 1 - self._which
         self._observe()
