@@ -196,7 +196,7 @@ class ProactiveEnv:
         reward = torch.where(bad, torch.zeros_like(terms[:, 0]), wp.to_torch(self._reward))
         reward = torch.nan_to_num(reward, nan=0.0, posinf=0.0, neginf=0.0)
         terminated = wp.to_torch(self._terminated).bool() | bad
-        time_out = wp.to_torch(self._time_out).bool()
+        time_out = wp.to_torch(self._time_out).bool() & ~bad
         done = terminated | time_out
         extras = step_extras(terms, TERMS, done, time_out,
                              {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated})
