@@ -13,3 +13,46 @@ def step_extras(terms: torch.Tensor, names: tuple[str, ...], done: torch.Tensor,
     for name, flags in episode_counts.items():
         log[f"/episode/{name}"] = flags.float().sum() / finished
     return {"time_outs": time_out.clone(), "log": log}
+
+
+class BatchedVecEnv:
+    """The rsl-rl VecEnv bookkeeping of the three environments.
+
+    A subclass sets num_envs, device, max_episode_length, _steps_t (decisions in the current episode, (env,)
+    integer tensor) and _obs (two observation tensors, written alternately: the tensor returned by one step
+    is not overwritten by the next, as rsl-rl holds it until it has stored the transition), and defines
+    _reset(mask) for the envs of a boolean mask and _observe() into _obs[_which]."""
+
+    _which = 0
+
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        return self._steps_t
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:  # rsl-rl assigns it (init_at_random_ep_len)
+        self._steps_t.copy_(value.to(self._steps_t.dtype))
+
+    def get_observations(self):
+        from tensordict import TensorDict
+
+        return TensorDict({"policy": self._obs[self._which]}, batch_size=[self.num_envs], device=self.device)
+
+    def reset(self):
+        """Start a new episode in every env."""
+        self._reset(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        self._observe()
+        return self.get_observations()
+
+    def _finish_step(self, reward: torch.Tensor, terms: torch.Tensor, names: tuple[str, ...],
+                     terminated: torch.Tensor, episode_counts: dict[str, torch.Tensor], extra_log: dict | None = None):
+        """Time-outs (the episode's last decision, unless terminated), the extras, resets of the finished envs
+        and the next observations, in the order rsl-rl's step() returns them."""
+        time_out = (self._steps_t >= self.max_episode_length) & ~terminated
+        done = terminated | time_out
+        extras = step_extras(terms, names, done, time_out, episode_counts)
+        extras["log"].update(extra_log or {})
+        self._reset(done)
+        self._which = 1 - self._which
+        self._observe()
+        return self.get_observations(), reward, done.clone(), extras

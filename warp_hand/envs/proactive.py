@@ -29,7 +29,7 @@ from warp_hand.kernels.proactive import (
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
-from .common import step_extras
+from .common import BatchedVecEnv
 
 TERMS = ("inside", "thumb", "outside", "distance", "steady")
 
@@ -97,7 +97,7 @@ class ActionTable:
                   outputs=[q_target], device=self.device)
 
 
-class ProactiveEnv:
+class ProactiveEnv(BatchedVecEnv):
     """num_envs proactive environments on one Warp device; torch tensors share its memory."""
 
     def __init__(self, num_envs: int, device: str = "cpu", cfg: ProactiveConfig | None = None):
@@ -122,9 +122,8 @@ class ProactiveEnv:
         self.set_shapes(c.shapes)
         n = num_envs
         self.obs_dim = self.obs_size(m)
-        self._obs = [wp.zeros((n, self.obs_dim), dtype=float, device=d) for _ in range(2)]
-        self._obs_t = [wp.to_torch(o) for o in self._obs]
-        self._which = 0
+        self._obs_wp = [wp.zeros((n, self.obs_dim), dtype=float, device=d) for _ in range(2)]
+        self._obs = [wp.to_torch(o) for o in self._obs_wp]  # torch views of the kernels' output
         self._terms = wp.zeros((n, len(TERMS)), dtype=float, device=d)
         self._reward = wp.zeros(n, dtype=float, device=d)
         self._terminated = wp.zeros(n, dtype=int, device=d)
@@ -153,15 +152,6 @@ class ProactiveEnv:
         shape id and one-hot shape (6)."""
         return 4 + 13 * model.num_bones + model.num_sensors + 13 + 6
 
-    @property
-    def episode_length_buf(self) -> torch.Tensor:
-        """Decisions taken in the current episode, (env,) int32; shares memory with the kernels' counter."""
-        return self._steps_t
-
-    @episode_length_buf.setter
-    def episode_length_buf(self, value: torch.Tensor) -> None:  # rsl-rl assigns it (init_at_random_ep_len)
-        self._steps_t.copy_(value.to(self._steps_t.dtype))
-
     # --- curriculum ------------------------------------------------------------------------------
     def set_shapes(self, shapes) -> None:
         """Shapes thrown from the next resets on (the curriculum's lesson)."""
@@ -172,11 +162,6 @@ class ProactiveEnv:
         self._allowed = wp.array(shapes, dtype=int, device=self.model.device)
 
     # --- VecEnv contract -------------------------------------------------------------------------
-    def get_observations(self):
-        from tensordict import TensorDict
-
-        return TensorDict({"policy": self._obs_t[self._which]}, batch_size=[self.num_envs], device=self.device)
-
     def step(self, actions: torch.Tensor):
         m, c = self.model, self.cfg
         if actions.shape != (self.num_envs, self.num_actions):
@@ -196,25 +181,15 @@ class ProactiveEnv:
         reward = torch.where(bad, torch.zeros_like(terms[:, 0]), wp.to_torch(self._reward))
         reward = torch.nan_to_num(reward, nan=0.0, posinf=0.0, neginf=0.0)
         terminated = wp.to_torch(self._terminated).bool() | bad
-        time_out = wp.to_torch(self._time_out).bool() & ~bad
-        done = terminated | time_out
-        extras = step_extras(terms, TERMS, done, time_out,
-                             {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated})
-        extras["log"]["/episode/nonfinite_resets"] = bad.float().sum()
-        wp.to_torch(self._done).copy_(done.int())
-        self._reset_done()
-        self._which = 1 - self._which
-        self._observe()
-        return self.get_observations(), reward, done.clone(), extras
-
-    def reset(self):
-        """Reset every env (a new episode everywhere)."""
-        self._done.fill_(1)
-        self._reset_done()
-        self._observe()
-        return self.get_observations()
+        return self._finish_step(reward, terms, TERMS, terminated,
+                                 {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated},
+                                 {"/episode/nonfinite_resets": bad.float().sum()})
 
     # --- internals -------------------------------------------------------------------------------
+    def _reset(self, mask: torch.Tensor) -> None:
+        wp.to_torch(self._done).copy_(mask.int())
+        self._reset_done()
+
     def _check_finite(self) -> torch.Tensor:
         """Envs whose state holds NaN or inf (detected on the device); they are ended and reset, and their
         reward is zeroed, so that they poison neither the batch nor the PPO update."""
@@ -246,4 +221,4 @@ class ProactiveEnv:
                   inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.obs_dim, s.wrist_pos, s.wrist_rot,
                           dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch, m.obj_shape, s.obj_pos,
                           s.obj_rot, s.obj_vel, s.obj_omega],
-                  outputs=[self._obs[self._which]], device=m.device)
+                  outputs=[self._obs_wp[self._which]], device=m.device)

@@ -34,7 +34,7 @@ import warp as wp
 from ..arm import ArmFK, ArmSpec
 from ..objects import ObjectTable
 from ..scenarios import PALM_CENTRE
-from .common import step_extras
+from .common import BatchedVecEnv
 
 TERMS = ("disp", "route", "forward", "palm_hit", "pos")
 ROUTE_POINTS = 5
@@ -68,7 +68,7 @@ class ReactiveConfig:
     seed: int = 0
 
 
-class ReactiveEnv:
+class ReactiveEnv(BatchedVecEnv):
     """num_envs reactive environments; torch tensors on the Warp device (zero-copy with the arm kernel)."""
 
     def __init__(self, num_envs: int, device: str = "cpu", cfg: ReactiveConfig | None = None):
@@ -104,7 +104,6 @@ class ReactiveEnv:
         self.set_shapes(c.shapes)
         self.obs_dim = self.obs_size()
         self._obs = [torch.zeros(n, self.obs_dim, device=self.device) for _ in range(2)]
-        self._which = 0
         self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
         self._observe()
 
@@ -115,25 +114,12 @@ class ReactiveEnv:
         return 9 + 7 + 3 + 3 + 1 + 3 + 3 * ROUTE_POINTS + 6 + 3
 
     # --- VecEnv contract ---------------------------------------------------------------------
-    @property
-    def episode_length_buf(self) -> torch.Tensor:
-        return self._steps_t
-
-    @episode_length_buf.setter
-    def episode_length_buf(self, value: torch.Tensor) -> None:
-        self._steps_t.copy_(value.to(self._steps_t.dtype))
-
     def set_shapes(self, shapes) -> None:
         shapes = tuple(int(s) for s in shapes)
         if not shapes or any(s not in range(4) for s in shapes):
             raise ValueError(f"shapes must be ids 0..3, not {shapes}")
         self.cfg.shapes = shapes
         self._allowed = torch.tensor(shapes, device=self.device)
-
-    def get_observations(self):
-        from tensordict import TensorDict
-
-        return TensorDict({"policy": self._obs[self._which]}, batch_size=[self.num_envs], device=self.device)
 
     def step(self, actions: torch.Tensor):
         c = self.cfg
@@ -152,18 +138,7 @@ class ReactiveEnv:
         w = c.weights
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
-        time_out = (self._steps_t >= self.max_episode_length) & ~terminated
-        done = terminated | time_out
-        extras = step_extras(terms, TERMS, done, time_out, {"palm_hit": terms[:, 3] > 0})
-        self._reset(done)
-        self._which = 1 - self._which
-        self._observe()
-        return self.get_observations(), reward, done.clone(), extras
-
-    def reset(self):
-        self._reset(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
-        self._observe()
-        return self.get_observations()
+        return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
 
     # --- physics and rewards -----------------------------------------------------------------
     def _palm(self):

@@ -33,7 +33,7 @@ from warp_hand.kernels.proactive import proactive_observe, proactive_rewards
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
-from .common import step_extras
+from .common import BatchedVecEnv
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
 from .reactive import ReactiveConfig, ReactiveEnv
 
@@ -53,7 +53,7 @@ class TimingConfig:
     seed: int = 0
 
 
-class TimingEnv:
+class TimingEnv(BatchedVecEnv):
     """Meta-brain environment over frozen reactive and proactive policies (any callables obs -> actions
     with the right sizes, e.g. untrained networks or the heuristics)."""
 
@@ -87,7 +87,6 @@ class TimingEnv:
                            wp.zeros(n, dtype=int, device=d)]
         self.obs_dim = 12
         self._obs = [torch.zeros(n, 12, device=self.device) for _ in range(2)]
-        self._which = 0
         self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
         self._observe()
 
@@ -97,19 +96,6 @@ class TimingEnv:
         if tuple(out.shape) != (2, act_dim):
             raise ValueError(f"the {name} policy maps ({obs_dim},) observations to {tuple(out.shape[1:])} actions; "
                              f"it must give ({act_dim},)")
-
-    @property
-    def episode_length_buf(self) -> torch.Tensor:
-        return self._steps_t
-
-    @episode_length_buf.setter
-    def episode_length_buf(self, value: torch.Tensor) -> None:
-        self._steps_t.copy_(value.to(self._steps_t.dtype))
-
-    def get_observations(self):
-        from tensordict import TensorDict
-
-        return TensorDict({"policy": self._obs[self._which]}, batch_size=[self.num_envs], device=self.device)
 
     # --- one tick --------------------------------------------------------------------------------
     def step(self, actions: torch.Tensor):
@@ -164,18 +150,7 @@ class TimingEnv:
         terms = torch.stack([r_re, r_pro, r_repos, r_protime, r_steady], 1)
         reward = 0.5 * r_re + 0.5 * r_pro + r_repos + r_protime + r_steady
         terminated = (r_repos != 0) | (r_protime != 0) | pro_end
-        time_out = (self._steps_t >= self.max_episode_length) & ~terminated
-        done = terminated | time_out
-        extras = step_extras(terms, TERMS, done, time_out, {"held_at_end": pro_end & inside})
-        self._reset(done)
-        self._which = 1 - self._which
-        self._observe()
-        return self.get_observations(), reward, done.clone(), extras
-
-    def reset(self):
-        self._reset(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
-        self._observe()
-        return self.get_observations()
+        return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside})
 
     # --- internals -------------------------------------------------------------------------------
     def _sync_object_to_reactive(self) -> None:
