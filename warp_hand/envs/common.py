@@ -4,14 +4,28 @@ from __future__ import annotations
 import torch
 
 
+EPISODE_WINDOW = 1000
+"""The /episode/<name> rates are shares of about this many of the most recently finished episodes."""
+
+
 def step_extras(terms: torch.Tensor, names: tuple[str, ...], done: torch.Tensor, time_out: torch.Tensor,
-                episode_counts: dict[str, torch.Tensor]) -> dict:
+                episode_counts: dict[str, torch.Tensor], tallies: dict[str, torch.Tensor]) -> dict:
     """extras with "time_outs" and a "log" of every reward term (mean over envs, /reward/<name>) and, for
-    each boolean in episode_counts, its share of the episodes that ended this step (/episode/<name>)."""
-    finished = done.float().sum().clamp(min=1.0)
+    each boolean in episode_counts (true where an episode that ended this step had it), its share of the
+    last EPISODE_WINDOW or so finished episodes (/episode/<name>).
+
+    tallies holds, per name, (count, episodes) decayed by (1 - 1/EPISODE_WINDOW) per finished episode and
+    is updated in place. A per-step share would be noisy, and rsl-rl's mean over the steps of an iteration
+    would count steps where no episode ended as zeros."""
+    finished = done.float().sum()
+    decay = (1.0 - 1.0 / EPISODE_WINDOW) ** finished
     log = {f"/reward/{name}": terms[:, k].mean() for k, name in enumerate(names)}
     for name, flags in episode_counts.items():
-        log[f"/episode/{name}"] = flags.float().sum() / finished
+        t = tallies.setdefault(name, torch.zeros(2, device=done.device))
+        t.mul_(decay)
+        t[0] += (flags & done).float().sum()
+        t[1] += finished
+        log[f"/episode/{name}"] = t[0] / t[1].clamp(min=1e-9)
     return {"time_outs": time_out.clone(), "log": log}
 
 
@@ -50,7 +64,9 @@ class BatchedVecEnv:
         and the next observations, in the order rsl-rl's step() returns them."""
         time_out = (self._steps_t >= self.max_episode_length) & ~terminated
         done = terminated | time_out
-        extras = step_extras(terms, names, done, time_out, episode_counts)
+        if not hasattr(self, "_tallies"):
+            self._tallies = {}
+        extras = step_extras(terms, names, done, time_out, episode_counts, self._tallies)
         extras["log"].update(extra_log or {})
         self._reset(done)
         self._which = 1 - self._which
