@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import torch
 
-
 EPISODE_WINDOW = 1000
 """The /episode/<name> rates are shares of about this many of the most recently finished episodes."""
 
