@@ -98,6 +98,7 @@ def proactive_rewards(
     palm_centre: wp.vec3,
     max_distance: float,
     max_steps: int,
+    drop_penalty: float,
     w_inside: float,
     w_thumb: float,
     w_outside: float,
@@ -117,8 +118,8 @@ def proactive_rewards(
     r_inside = (e^(3 n) - 1) / (e^3 - 1), n = clamp(active inside / 14, 0, 1): the thesis prints
     "e^(3 norm - 1)"; its reactive rewards and the stated range 0..1 give this as the intent.
     r_thumb = (active inside-of-thumb - 2) / 2; r_outside = active outside / 7.
-    r_distance = -1 and termination when the object is more than max_distance from the palm
-    centre; r_steady = +1 if an inside sensor is active at the episode's last step, else -1
+    r_distance = -drop_penalty (the thesis: 1) and termination when the object is more than
+    max_distance from the palm centre; r_steady = +1 if an inside sensor is active at the episode's last step, else -1
     (the step where step_count reaches max_steps is a time-out, reported apart)."""
     e = wp.tid()
     n_in = touch_count[e, 0] + touch_count[e, 1]
@@ -133,7 +134,7 @@ def proactive_rewards(
     r_dist = float(0.0)
     term = int(0)
     if dist > max_distance:
-        r_dist = -1.0
+        r_dist = -drop_penalty
         term = 1
     r_steady = float(0.0)
     tout = int(0)

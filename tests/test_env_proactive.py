@@ -79,11 +79,14 @@ def test_step_reward_terms_from_sensor_counts():
     n = len(counts)
     outs = [wp.zeros((n, 5), dtype=float), wp.zeros(n, dtype=float), wp.zeros(n, dtype=int), wp.zeros(n, dtype=int),
             wp.zeros(n, dtype=int)]
-    wp.launch(proactive_rewards, dim=n,
-              inputs=[wp.vec3(*PALM_CENTRE), 0.24, 25, 0.7, 0.3, -1.0, wp.zeros(n, dtype=wp.vec3),
-                      wp.array(np.tile([0, 0, 0, 1.0], (n, 1)), dtype=wp.quat), wp.zeros(n, dtype=wp.vec3),
-                      wp.array(counts), wp.array(np.full(n, 3), dtype=int)],
-              outputs=outs, device="cpu")
+    def launch(obj_pos):
+        wp.launch(proactive_rewards, dim=n,
+                  inputs=[wp.vec3(*PALM_CENTRE), 0.24, 25, 4.0, 0.7, 0.3, -1.0, wp.zeros(n, dtype=wp.vec3),
+                          wp.array(np.tile([0, 0, 0, 1.0], (n, 1)), dtype=wp.quat), wp.array(obj_pos, dtype=wp.vec3),
+                          wp.array(counts), wp.array(np.full(n, 3), dtype=int)],
+                  outputs=outs, device="cpu")
+
+    launch(np.zeros((n, 3)))
     terms = outs[0].numpy()
     inside = counts[:, 0] + counts[:, 1]
     norm = np.clip(inside / 14.0, 0, 1)
@@ -92,6 +95,8 @@ def test_step_reward_terms_from_sensor_counts():
     assert np.allclose(terms[:, 2], counts[:, 2] / 7.0)
     assert np.all(terms[:, 3:] == 0.0)  # object at the wrist origin: within 24 cm; not the last step
     assert np.allclose(outs[1].numpy(), 0.7 * terms[:, 0] + 0.3 * terms[:, 1] - terms[:, 2])
+    launch(np.tile([0.0, 0.5, 0.0], (n, 1)))  # 50 cm from the wrist: dropped
+    assert np.all(outs[0].numpy()[:, 3] == -4.0) and np.all(outs[2].numpy() == 1)
 
 
 def test_curriculum_shapes_and_resets_only_of_finished_envs():

@@ -55,6 +55,11 @@ class ProactiveConfig:
     action_strength_deg: float = 60.0
     """Table 5.1: clamped actions times 60 (degrees per decision)."""
     max_distance: float = 0.24
+    drop_penalty: float = 4.0
+    """r_distance when the object leaves max_distance (thesis: 1). With 1, throwing the object away is
+    cheaper than holding it without the thumb: r_thumb pays 0.3 * -1 per decision while fewer than 2 thumb
+    sensors touch, about 0.3 / (1 - 0.9) = 3 over the rest of an episode at gamma 0.9, and a termination
+    ends those penalties. 4 = 1 + 3 makes dropping the worse choice."""
     weights: tuple[float, float, float] = (0.7, 0.3, -1.0)
     """w_inside, w_thumb, w_outside."""
     seed: int = 0
@@ -173,8 +178,8 @@ class ProactiveEnv(BatchedVecEnv):
         self._steps_t += 1
         s, dv = self.sim.state, self.sim.derived
         wp.launch(proactive_rewards, dim=self.num_envs,
-                  inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, *c.weights, s.wrist_pos,
-                          s.wrist_rot, s.obj_pos, dv.touch_count, self._steps],
+                  inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, c.drop_penalty, *c.weights,
+                          s.wrist_pos, s.wrist_rot, s.obj_pos, dv.touch_count, self._steps],
                   outputs=[self._terms, self._reward, self._terminated, self._time_out, self._held], device=m.device)
         bad = self._check_finite()
         terms = torch.nan_to_num(wp.to_torch(self._terms), nan=0.0, posinf=0.0, neginf=0.0)

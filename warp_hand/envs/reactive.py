@@ -20,6 +20,11 @@ Rewards (weights -0.1, 0.35, 0.65 on the step terms):
   normal (1 when the object flies straight into the palm);
 - terminal: +1 when the object hits the palm plate, -1 when it is out of reach (beyond the reach and
   moving away, or below the lowest reachable height) or behind the shoulder.
+
+One deviation: the palm hit pays palm_hit_reward = 10, not the thesis's +1. The step terms are positive
+(up to 1 per step), and the hit ends the episode, so with +1 a hit is worth less than dodging the object
+and collecting the step terms until it flies past (about 0.9 / (1 - 0.9) = 9 at gamma 0.9).
+10 makes a hit worth at least as much as any sequence of step rewards.
 Implements rsl-rl's VecEnv contract like ProactiveEnv.
 """
 from __future__ import annotations
@@ -59,6 +64,8 @@ class ReactiveConfig:
     min_reach: float = 0.3
     route_max: float = 0.30
     weights: tuple[float, float, float] = (-0.1, 0.35, 0.65)
+    palm_hit_reward: float = 10.0
+    """Terminal reward of a palm hit (thesis: 1; see the module docstring for why we pay more)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -136,7 +143,8 @@ class ReactiveEnv(BatchedVecEnv):
         palm, normal = self._palm()
         terms = self._rewards(moved, palm, normal)
         w = c.weights
-        reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + terms[:, 3] + terms[:, 4]
+        reward = (w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + c.palm_hit_reward * terms[:, 3]
+                  + terms[:, 4])
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
 
