@@ -84,3 +84,9 @@ def test_table_6_1_defaults():
         c = default_config(learner)
         assert (c.hidden, c.entropy_coef, c.gamma, c.lam, c.clip_param, c.learning_rate, c.num_learning_epochs,
                 c.num_layers, c.obs_normalization) == (hidden, beta, 0.9, 0.95, 0.2, 5e-4, 3, 2, True)
+
+
+def test_max_minutes_stops_early_and_still_exports(tmp_path):
+    summary = train("reactive", str(tmp_path / "r"), num_envs=2, max_iterations=500, progress=False, max_minutes=1e-9)
+    assert summary["iterations"] == 1 and summary["env_steps"] == 2 * 24
+    assert (tmp_path / "r" / "policy.pt").is_file() and (tmp_path / "r" / "model_0.pt").is_file()

@@ -21,6 +21,8 @@ def add_parser(sub) -> None:
                                                                 "(proactive), default 100,200,300")
     t.add_argument("--reactive-policy", default=None, help="policy.pt of the reactive brain (timing learner)")
     t.add_argument("--proactive-policy", default=None, help="policy.pt of the proactive brain (timing learner)")
+    t.add_argument("--max-minutes", type=float, default=None,
+                   help="stop after this much wall time (then save and export as at --max-iterations)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -29,6 +31,8 @@ def run(a, error) -> int:
 
     if a.num_envs < 1 or a.max_iterations < 1:
         error("--num-envs and --max-iterations must be at least 1")
+    if a.max_minutes is not None and a.max_minutes <= 0:
+        error("--max-minutes must be positive")
     try:
         starts = tuple(int(x) for x in a.curriculum.split(","))
     except ValueError:
@@ -38,7 +42,7 @@ def run(a, error) -> int:
     try:
         summary = train(a.learner, a.out or f"runs/{a.learner}", a.device, a.num_envs, a.seed, a.max_iterations,
                         a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy},
-                        starts, progress=not a.no_progress)
+                        starts, progress=not a.no_progress, max_minutes=a.max_minutes)
     except (CheckpointError, ValueError) as exc:
         error(str(exc))
     print(f"trained {summary['learner']} for {summary['iterations']} iterations ({summary['env_steps']:,} env-steps "

@@ -25,6 +25,10 @@ class CheckpointError(ValueError):
     pass
 
 
+class _TimeUp(Exception):
+    """Raised by the iteration callback when --max-minutes has passed."""
+
+
 class Runner(OnPolicyRunner):
     """rsl-rl's runner with atomic checkpoints that carry our metadata and the curriculum state."""
 
@@ -73,9 +77,11 @@ def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
     if tuple(out.shape) != (1, num_actions):
         raise CheckpointError(f"{name} policy {path!r} gives {tuple(out.shape[1:])} actions, not ({num_actions},)")
 
-    def act(obs: torch.Tensor) -> torch.Tensor:
+    def act(obs: torch.Tensor) -> torch.Tensor:  # runs where the observations are
+        if next(policy.parameters()).device != obs.device:
+            policy.to(obs.device)
         with torch.no_grad():
-            return policy(obs.to("cpu")).to(obs.device)
+            return policy(obs)
 
     return act
 
@@ -104,8 +110,11 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
 
 def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed: int = 0, max_iterations: int = 100,
           resume: str | None = None, config: str | None = None, hand: str = "soft", policies: dict | None = None,
-          curriculum_starts: tuple[int, ...] = (100, 200, 300), progress: bool = True) -> dict:
-    """Train one learner; returns a summary (also written to out/policy.json)."""
+          curriculum_starts: tuple[int, ...] = (100, 200, 300), progress: bool = True,
+          max_minutes: float | None = None) -> dict:
+    """Train one learner; returns a summary (also written to out/policy.json). With max_minutes, training
+    stops after the first iteration that ends past that wall time, and is saved and exported as if
+    max_iterations had been reached."""
     cfg = load_overrides(default_config(learner), config)
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -154,17 +163,23 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         if bar is not None:
             bar.set_postfix(env_steps_s=f"{rate:,.0f}", lesson=curriculum.lesson if curriculum else "-")
             bar.update(1)
+        if max_minutes is not None and now - t0 > 60.0 * max_minutes:
+            raise _TimeUp
 
     runner.iteration_callbacks.append(on_iteration)
     t0 = time.perf_counter()
-    runner.learn(max_iterations)
+    try:
+        runner.learn(max_iterations)
+    except _TimeUp:
+        pass
     wall = time.perf_counter() - t0
+    done_its = runner.current_learning_iteration + 1 - start_it
     if bar is not None:
         bar.close()
     runner.save(str(out_dir / f"model_{runner.current_learning_iteration}.pt"))
     runner.export_policy_to_jit(str(out_dir), "policy.pt")
     summary = {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
-               "env_steps": steps_per_it * max_iterations, "wall_s": wall,
+               "env_steps": steps_per_it * done_its, "wall_s": wall,
                "curriculum": curriculum.state_dict() if curriculum else None}
     tmp = out_dir / "policy.json.part"
     tmp.write_text(json.dumps(summary, indent=1))
