@@ -13,5 +13,5 @@ timeout --signal=INT "$(python3 -c "print(int($minutes * 60 + 90))")" \
   > "$OUT/train_$learner.log" 2>&1
 echo "train $learner exit $?"
 grep -E "Mean reward|/episode/|Total timesteps|Iteration time|Error|error|trained" "$OUT/train_$learner.log" | tail -8
-rm -rf "$OUT/runs/$learner/git"
+rm -rf "$OUT/runs/$learner/git"; find "$OUT/runs/$learner" -name "model_*.pt" -delete  # latest.pt is the last one
 ls "$OUT/runs/$learner"
