@@ -51,12 +51,24 @@ class ArmSpec:
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Host forward kinematics: wrist (hand frame) position [m] and quaternion for angles q (7,) [rad]."""
+        pos, rot = self.joint_frames(q)
+        return pos[-1], rot[-1]
+
+    def joint_frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World frames of the shoulder, elbow and wrist joints after their DOFs: positions (3, 3) [m] and
+        quaternions (3, 4); the last is the hand frame that fk() returns."""
         p = self.shoulder_pos.copy()
         R = np.array([0.0, 0.0, 0.0, 1.0])
+        pos, rot = [], []
         for k in range(7):
+            if k > 0 and np.any(self.dof_offset[k]):
+                pos.append(p.copy())
+                rot.append(R.copy())
             p = p + quat_to_matrix(R) @ self.dof_offset[k]
             R = quat_mul(quat_mul(R, self.dof_pre_rot[k]), quat_axis_angle(self.dof_axis[k], q[k]))
-        return p, R
+        pos.append(p)
+        rot.append(R)
+        return np.array(pos), np.array(rot)
 
 
 class ArmFK:

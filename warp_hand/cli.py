@@ -27,6 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     t.add_argument("--duration", type=float, default=1.0, help="simulated seconds, default 1")
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
     t.add_argument("--hand", default="soft", choices=["soft", "skeleton"], help="default soft (the thesis's model)")
+    from .catch_cmd import add_parser as add_catch
+
+    add_catch(sub)
     from .inspect_cmd import add_parser as add_inspect
 
     add_inspect(sub)
@@ -50,6 +53,13 @@ def main(argv: list[str] | None = None) -> int:
         from .throw_demo import main_throw
 
         return main_throw(a)
+    if a.command == "catch":
+        err = _device_ok(a.device)
+        if err:
+            p.error(err)
+        from .catch_cmd import main_catch
+
+        return main_catch(a, p.error)
     if a.command == "train":
         err = _device_ok(a.device)
         if err:

@@ -121,6 +121,9 @@ class HandSim:
         if self.use_graph and not model.device.is_cuda:
             raise ValueError("CUDA graphs need a CUDA device")
         self._graph = None
+        self.observer = None
+        """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
+        an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
 
     # --- one substep, kernel by kernel --------------------------------------------------------
     def _launch(self, name, kernel, dim, inputs, outputs):
@@ -204,12 +207,14 @@ class HandSim:
         for _ in range(self.substeps):
             self.substep(s0, s1)
             s0, s1 = s1, s0
+            if self.observer is not None:
+                self.observer(s0)
         if s0 is not self.state:
             self.state.assign(s0)
 
     def step(self) -> None:
         """Advance every env by substeps * dt seconds."""
-        if not self.use_graph:
+        if not self.use_graph or self.observer is not None:
             self._policy_step()
             return
         if self._graph is None:

@@ -11,6 +11,10 @@ from .sim import HandSim
 
 
 def _pv():
+    import os
+
+    if not os.environ.get("DISPLAY"):  # headless: go straight to EGL (VTK would try X first and warn)
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     try:
         import pyvista as pv
     except ImportError as exc:  # the viz extra
@@ -37,7 +41,9 @@ def object_mesh(shape) -> trimesh.Trimesh:
 class HandScene:
     """One env of a HandSim in a pyvista Plotter; call update() after stepping."""
 
-    def __init__(self, sim: HandSim, plotter, env: int = 0, skin: bool = False, points: bool = True):
+    def __init__(self, sim: HandSim, plotter, env: int = 0, skin: bool = False, points: bool = True,
+                 solid_skin: bool = False):
+        """solid_skin: an opaque skin and no bones (videos: transparency is slow to render offscreen)."""
         self.sim, self.p, self.env = sim, plotter, env
         m = sim.model
         self.bone_local = []
@@ -49,15 +55,16 @@ class HandScene:
             self.bone_local.append(local)
             mesh = _polydata(local, cap.faces)
             self.bone_meshes.append(mesh)
-            plotter.add_mesh(mesh, color="ivory", opacity=0.35 if skin or sim.model.num_points else 1.0,
-                             smooth_shading=True)
+            if not (skin and solid_skin):
+                plotter.add_mesh(mesh, color="ivory", opacity=0.35 if skin or sim.model.num_points else 1.0,
+                                 smooth_shading=True)
         self.skin = None
         if skin:
             d = np.load(asset_path("skin.npz"))
             self.skin = {k: d[k] for k in ("rest", "faces", "bones", "weights")}
             self._skin_local = self._bind(self.skin["rest"], self.skin["bones"])
             self.skin_mesh = _polydata(self.skin["rest"], self.skin["faces"])
-            plotter.add_mesh(self.skin_mesh, color="peachpuff", opacity=0.5, smooth_shading=True)
+            plotter.add_mesh(self.skin_mesh, color="peachpuff", opacity=1.0 if solid_skin else 0.5, smooth_shading=True)
         self.soft = m.soft
         if self.soft is not None:
             self.muscle = _polydata(self.soft.rest, self.soft.faces)
@@ -71,12 +78,12 @@ class HandScene:
                 plotter.add_mesh(self.cloud, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
                                  point_size=4, render_points_as_spheres=True, show_scalar_bar=False)
         # touch sensors: green inside, red outside of the thumb; drawn solid when touching
-        self.sensor_actors = []
+        self.sensor_cloud = None
         shape = m.objects.shapes[int(m.obj_shape.numpy()[env])]
         om = object_mesh(shape)
         self.obj_local = om.vertices.copy()
         self.obj_mesh = _polydata(om.vertices, om.faces)
-        plotter.add_mesh(self.obj_mesh, color="tomato", opacity=0.45, smooth_shading=True)
+        plotter.add_mesh(self.obj_mesh, color="tomato", opacity=1.0 if solid_skin else 0.45, smooth_shading=True)
         self.update()
 
     def _bind(self, rest, bones):
@@ -87,10 +94,18 @@ class HandScene:
         return np.einsum("pkji,pkj->pki", R[bones], rest[:, None, :] - pos[bones])
 
     def update(self) -> None:
+        """Show the sim's current state of this env."""
         sim, e = self.sim, self.env
         sim.kinematics(sim.state)
         P = sim.derived.body_pos.numpy()[e]
         R = np.stack([quat_to_matrix(q) for q in sim.derived.body_rot.numpy()[e]])
+        soft = sim.state.soft_pos.numpy()[e].astype(np.float64) if self.soft is not None else None
+        self.show(P, R, soft, sim.derived.touch.numpy()[e] > 0, sim.state.obj_pos.numpy()[e],
+                  sim.state.obj_rot.numpy()[e])
+
+    def show(self, P, R, soft, touch, obj_pos, obj_rot) -> None:
+        """Show bones at world positions P (bones, 3) and rotation matrices R (bones, 3, 3), soft point
+        positions (points, 3) or None, sensor touches (sensors,) bool and the object's pose."""
         for b, mesh in enumerate(self.bone_meshes):
             mesh.points = P[b] + self.bone_local[b] @ R[b].T
         if self.skin is not None:
@@ -98,37 +113,31 @@ class HandScene:
             x = sum(w[:, j, None] * (P[bones[:, j]] + np.einsum("pij,pj->pi", R[bones[:, j]], self._skin_local[:, j]))
                     for j in range(2))
             self.skin_mesh.points = x
-        if self.soft is not None:
-            x = sim.state.soft_pos.numpy()[e].astype(np.float64)
+        if self.soft is not None and soft is not None:
             rest = self.rest_positions(P, R)
-            disp = np.linalg.norm(x - rest, axis=1) * 1e3
-            self.muscle.points = x
+            disp = np.linalg.norm(soft - rest, axis=1) * 1e3
+            self.muscle.points = soft
             self.muscle["displacement [mm]"] = disp
             if self.cloud is not None:
-                self.cloud.points = x
+                self.cloud.points = soft
                 self.cloud["displacement [mm]"] = disp
-        self._draw_sensors(P, R)
-        op = sim.state.obj_pos.numpy()[e]
-        orot = quat_to_matrix(sim.state.obj_rot.numpy()[e])
-        self.obj_mesh.points = op + self.obj_local @ orot.T
+        self._draw_sensors(P, R, touch)
+        self.obj_mesh.points = obj_pos + self.obj_local @ quat_to_matrix(obj_rot).T
 
-    def _draw_sensors(self, P, R) -> None:
-        pv = _pv()
+    def _draw_sensors(self, P, R, touch) -> None:
+        """Sensor spheres (points): green inside, red outside of the thumb; bright when touching. One
+        point cloud updated in place (adding and removing actors would render each time)."""
         sens = self.sim.model.sensors
         x = P[sens.bone] + np.einsum("sij,sj->si", R[sens.bone], sens.pos)
-        touch = self.sim.derived.touch.numpy()[self.env] > 0
-        for actor in self.sensor_actors:
-            self.p.remove_actor(actor)
-        self.sensor_actors = []
-        for outside in (False, True):
-            for active in (False, True):
-                sel = ((sens.group == 2) == outside) & (touch == active)
-                if not sel.any():
-                    continue
-                glyphs = pv.PolyData(x[sel].astype(np.float64)).glyph(geom=pv.Sphere(radius=sens.radius * 0.5),
-                                                                      scale=False, orient=False)
-                self.sensor_actors.append(self.p.add_mesh(glyphs, color="red" if outside else "limegreen",
-                                                          opacity=1.0 if active else 0.3))
+        state = (sens.group == 2) * 2 + touch.astype(int)  # 0/1 inside idle/touching, 2/3 outside
+        if self.sensor_cloud is None:
+            self.sensor_cloud = _pv().PolyData(x.astype(np.float64))
+            self.sensor_cloud["sensor"] = state.astype(float)
+            self.p.add_mesh(self.sensor_cloud, scalars="sensor", cmap=["#b8e0b8", "#00c000", "#f0b0b0", "#e00000"],
+                            clim=[-0.5, 3.5], point_size=7, render_points_as_spheres=True, show_scalar_bar=False)
+        else:
+            self.sensor_cloud.points = x.astype(np.float64)
+            self.sensor_cloud["sensor"] = state.astype(float)
 
     def rest_positions(self, P, R) -> np.ndarray:
         s = self.soft

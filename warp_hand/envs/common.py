@@ -37,6 +37,8 @@ class BatchedVecEnv:
     _reset(mask) for the envs of a boolean mask and _observe() into _obs[_which]."""
 
     _which = 0
+    auto_reset = True
+    """Finished envs start a new episode within step() (rsl-rl's contract); warp_hand.catching turns it off."""
 
     @property
     def episode_length_buf(self) -> torch.Tensor:
@@ -67,7 +69,8 @@ class BatchedVecEnv:
             self._tallies = {}
         extras = step_extras(terms, names, done, time_out, episode_counts, self._tallies)
         extras["log"].update(extra_log or {})
-        self._reset(done)
+        if self.auto_reset:
+            self._reset(done)
         self._which = 1 - self._which
         self._observe()
         return self.get_observations(), reward, done.clone(), extras

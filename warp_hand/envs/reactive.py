@@ -237,10 +237,17 @@ class ReactiveEnv(BatchedVecEnv):
         start[:, 0] += dist * torch.sin(az)
         start[:, 2] += dist * torch.cos(az)
         start[:, 1] = c.throw_height[0] + (c.throw_height[1] - c.throw_height[0]) * u(n)
+        self.set_throws(mask, self.shape[mask], start, target, c.horizontal_speed)
+
+    def set_throws(self, mask: torch.Tensor, shape: torch.Tensor, start: torch.Tensor, target: torch.Tensor,
+                   horizontal_speed: float) -> None:
+        """Throw shape (k,) from start (k, 3) through target (k, 3) at the given horizontal speed [m/s] in the
+        k envs of a boolean mask (a ballistic path; the arm keeps its pose)."""
         flat = target - start
         flat[:, 1] = 0
-        t = flat.norm(dim=1) / c.horizontal_speed
+        t = flat.norm(dim=1).clamp(min=1e-6) / horizontal_speed
         vel = (target - start) / t[:, None] - 0.5 * self.g * t[:, None]
+        self.shape[mask] = shape
         self.obj_pos[mask] = start
         self.obj_vel[mask] = vel
         self.target[mask] = target

@@ -176,8 +176,23 @@ class TimingEnv(BatchedVecEnv):
     def _reset(self, mask: torch.Tensor) -> None:
         if not bool(mask.any()):
             return
+        self.reactive_env._reset(mask)  # arm start pose and a new throw
+        self._place(mask)
+
+    def set_throws(self, shape: torch.Tensor, start: torch.Tensor, target: torch.Tensor,
+                   horizontal_speed: float) -> None:
+        """Restart every env with the arm in its start pose and the given throws (shape (env,), start and
+        target (env, 3) [m], horizontal speed [m/s]; see ReactiveEnv.set_throws)."""
+        mask = torch.ones(self.num_envs, dtype=torch.bool, device=self.device)
+        self.reactive_env._reset(mask)
+        self.reactive_env.set_throws(mask, shape.to(self.device), start.to(self.device), target.to(self.device),
+                                     horizontal_speed)
+        self._place(mask)
+        self._observe()
+
+    def _place(self, mask: torch.Tensor) -> None:
+        """The hand at the arm's wrist and the reactive env's throw in the physical sim, for the masked envs."""
         re, m = self.reactive_env, self.model
-        re._reset(mask)  # arm start pose and a new throw
         shapes = re.shape.to(torch.int32)
         table = m.objects.shapes
         ids = wp.to_torch(m.obj_shape)

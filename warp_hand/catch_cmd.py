@@ -1,0 +1,192 @@
+"""`warp-hand catch`: one throw (or --throws N in parallel) through the whole system, written as a video,
+a glTF animation, the frames as .npz and summary.json (batch mode: catches.csv and videos of the first few).
+
+Everything is written into a temporary folder beside --out and moved into --out only when all of it is
+done, so a failed run leaves nothing half-written.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .catching import SHAPES, ThrowError, make_throws, run_catches
+from .policies import PolicyError, load_brains
+
+
+class CatchError(ValueError):
+    pass
+
+
+def add_parser(sub) -> None:
+    c = sub.add_parser("catch", help="catch a thrown object with the trained brains; writes video, .glb, .npz, "
+                                     "summary.json", description=__doc__)
+    c.add_argument("--out", default="catch-out", help="output folder (default ./catch-out)")
+    c.add_argument("--shape", default=None, choices=SHAPES, help="object (default: drawn by --seed)")
+    c.add_argument("--throw-from", type=float, nargs=3, default=None, metavar=("X", "Y", "Z"),
+                   help="start of the throw [m], world (+y up, the character faces +z; default: drawn, 2-3 m away)")
+    c.add_argument("--speed", type=float, default=2.0, help="horizontal speed of the throw [m/s], default 2")
+    c.add_argument("--seed", type=int, default=0)
+    c.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    c.add_argument("--policies", default=None, metavar="DIR", help="policy folder (default: the shipped ones)")
+    c.add_argument("--meta", default="trained", choices=["trained", "heuristic"], help="timing brain")
+    c.add_argument("--proactive", default="trained", choices=["trained", "heuristic"], help="finger brain")
+    c.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
+    c.add_argument("--fps", type=float, default=60.0, help="frames per second sampled from the 1 kHz simulation")
+    c.add_argument("--view", default="skin", choices=["skin", "bones"], help="what the video shows of the hand")
+    c.add_argument("--gif", action="store_true", help="GIF instead of MP4")
+    c.add_argument("--no-video", action="store_true")
+    c.add_argument("--throws", type=int, default=1, help="throws run as parallel envs (batch mode when > 1)")
+    c.add_argument("--videos", type=int, default=3, help="batch mode: videos of the first this many throws")
+    c.add_argument("--no-progress", action="store_true")
+
+
+def check_args(a) -> None:
+    if not 1.0 <= a.fps <= 1000.0:
+        raise CatchError(f"--fps must be within 1 to 1000, not {a.fps}")
+    if a.throws < 1:
+        raise CatchError(f"--throws must be at least 1, not {a.throws}")
+    if a.videos < 0:
+        raise CatchError(f"--videos must be at least 0, not {a.videos}")
+    out = Path(a.out)
+    if out.exists() and not out.is_dir():
+        raise CatchError(f"--out {a.out!r} exists and is not a folder")
+    parent = out.resolve().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not os.access(parent if not out.exists() else out, os.W_OK):
+        raise CatchError(f"--out {a.out!r} is not writable")
+
+
+def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
+    touch = frames["touch"][:, env]
+    return {"t_s": [round(float(t), 4) for t in frames["t"]],
+            "inside": touch[:, groups != 2].sum(1).tolist(), "thumb_inside": touch[:, groups == 1].sum(1).tolist(),
+            "outside": touch[:, groups == 2].sum(1).tolist()}
+
+
+def run_catch_cmd(a) -> int:
+    from .envs.proactive import ProactiveEnv
+    from .envs.reactive import ReactiveEnv
+    from .model import HandBuilder
+
+    throws = make_throws(a.throws, a.seed, a.shape, a.throw_from, a.speed)
+    probe = HandBuilder(a.hand).finalize(1, "cpu")
+    brains = load_brains(a.policies, a.hand, a.proactive, a.meta, ReactiveEnv.obs_size(),
+                         ProactiveEnv.obs_size(probe), a.seed)
+    batch = a.throws > 1
+    videos = 0 if a.no_video else (min(a.videos, a.throws) if batch else 1)
+    record = max(videos, 1)
+    bar = None
+    if not a.no_progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=3.0, desc="simulate", unit="sim s", bar_format="{l_bar}{bar}| {n:.2f}/{total:.1f} sim s "
+                                                                          "[{elapsed}<{remaining}]")
+
+    def progress(t):
+        if bar is not None:
+            bar.n = t
+            bar.refresh()
+
+    run = run_catches(throws, *brains, hand=a.hand, device=a.device, record=record, fps=a.fps, seed=a.seed,
+                      progress=progress)
+    if bar is not None:
+        bar.close()
+    out = Path(a.out)
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
+    try:
+        written = _write_outputs(tmp, a, run, throws, videos, batch)
+        out.mkdir(exist_ok=True)
+        for name in written:
+            os.replace(tmp / name, out / name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    res = run["results"]
+    caught = sum(r["caught"] for r in res)
+    if batch:
+        print(f"caught {caught} of {len(res)} throws ({100.0 * caught / len(res):.1f}%); "
+              f"real-time factor {run['real_time_factor']:.2f} for {len(res)} envs; wrote {', '.join(written)} "
+              f"to {out}/")
+    else:
+        r = res[0]
+        print(f"{r['shape']} thrown from {r['start_m']} at {r['horizontal_speed_m_s']} m/s: "
+              f"{'caught' if r['caught'] else 'not caught'}; first contact "
+              f"{'at %.3f s' % r['first_contact_s'] if r['first_contact_s'] is not None else 'never'}, "
+              f"held {r['held_s']:.3f} s; simulated {run['sim_s']:.2f} s at {run['real_time_factor']:.2f}x real "
+              f"time; wrote {', '.join(written)} to {out}/")
+    return 0
+
+
+def _write_outputs(tmp: Path, a, run: dict, throws, videos: int, batch: bool) -> list[str]:
+    from .gltf_export import write_glb
+    from .viewer import object_mesh
+
+    frames, env = run["frames"], run["env"]
+    spec, groups = env.model.spec, env.model.sensors.group
+    written = []
+    meta = {"hand": a.hand, "meta": a.meta, "proactive": a.proactive, "policies": a.policies or "shipped",
+            "seed": a.seed, "device": a.device, "fps": a.fps, "sim_s": run["sim_s"], "wall_s": run["wall_s"],
+            "real_time_factor": run["real_time_factor"], "num_envs": len(throws)}
+    rec = len(frames["t"]) and frames["q"].shape[1]
+    np.savez_compressed(tmp / "frames.npz", joint_names=np.array(spec.link_names), **frames)
+    written.append("frames.npz")
+    if batch:
+        keys = list(run["results"][0])
+        with open(tmp / "catches.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            for r in run["results"]:
+                w.writerow({k: json.dumps(v) if isinstance(v, list) else v for k, v in r.items()})
+        written.append("catches.csv")
+        summary = {**meta, "caught": int(sum(r["caught"] for r in run["results"])), "throws": len(throws),
+                   "per_shape": {s: _rate([r for r in run["results"] if r["shape"] == s]) for s in SHAPES}}
+    else:
+        summary = {**meta, **run["results"][0], "active_sensors": _sensor_summary(frames, 0, groups)}
+    with open(tmp / "summary.json", "w") as f:
+        json.dump(summary, f, indent=1)
+    written.append("summary.json")
+    shape = env.model.objects.shapes[throws[0].shape]
+    info = write_glb(tmp / "catch.glb", frames, 0, spec, object_mesh(shape))
+    written.append("catch.glb")
+    if videos:
+        from .catch_video import render_catch
+
+        bar = None
+        if not a.no_progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=videos * info["frames"], desc="render", unit="frame")
+        for i in range(min(videos, rec)):
+            name = (f"catch_{i:03d}" if batch else "catch") + (".gif" if a.gif else ".mp4")
+            r = run["results"][i]
+            title = f"{r['shape']}, {'caught' if r['caught'] else 'not caught'} ({a.hand} hand)"
+            render_catch(str(tmp / name), frames, i, env.sim, a.fps, a.view, title,
+                         progress=(lambda k: bar.update(k)) if bar is not None else None)
+            written.append(name)
+        if bar is not None:
+            bar.close()
+    return written
+
+
+def _rate(rows: list[dict]) -> dict:
+    if not rows:
+        return {"throws": 0}
+    return {"throws": len(rows), "caught": sum(r["caught"] for r in rows),
+            "success": sum(r["caught"] for r in rows) / len(rows)}
+
+
+def main_catch(a, error) -> int:
+    try:
+        check_args(a)
+        return run_catch_cmd(a)
+    except (CatchError, ThrowError, PolicyError) as exc:
+        error(str(exc))
+    return 2

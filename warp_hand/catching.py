@@ -1,0 +1,179 @@
+"""The real-time motion generator of thesis Fig. 5.1: the meta (timing) brain starts the reactive (arm)
+brain and then the proactive (finger) brain on thrown objects, in the timing environment's batched
+pipeline, and this module samples what happens into animation frames.
+
+Frames are sampled from the 1 kHz simulation at the nearest millisecond to each frame time (1/fps
+apart). The arm is kinematic and moves once per 17 ms tick; its angles are interpolated linearly over
+the tick, as the wrist follows it in the simulation.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+import warp as wp
+
+from .envs.timing import TimingConfig, TimingEnv
+
+SHAPES = ("sphere", "cube", "capsule", "prism")
+
+
+@dataclass
+class Throw:
+    shape: int
+    start: np.ndarray  # (3,) [m], world
+    target: np.ndarray  # (3,) a point in the arm's reach the ballistic path passes through
+    speed: float  # horizontal speed [m/s]
+
+    def describe(self) -> dict:
+        return {"shape": SHAPES[self.shape], "start_m": [round(float(x), 4) for x in self.start],
+                "target_m": [round(float(x), 4) for x in self.target], "horizontal_speed_m_s": self.speed}
+
+
+class ThrowError(ValueError):
+    pass
+
+
+def make_throws(n: int, seed: int, shape: str | None = None, start=None, speed: float = 2.0,
+                cfg: TimingConfig | None = None) -> list[Throw]:
+    """n throws like the reactive learner's (2-3 m from the head, catchable targets), seeded; shape, start
+    and speed override the drawn ones. Raises ThrowError for a throw that cannot reach the hand."""
+    from .envs.reactive import ReactiveConfig, ReactiveEnv
+
+    if shape is not None and shape not in SHAPES:
+        raise ThrowError(f"unknown shape {shape!r}; choose one of {', '.join(SHAPES)}")
+    if not (0.3 <= speed <= 10.0):
+        raise ThrowError(f"--speed {speed} m/s: the horizontal speed must be within 0.3 to 10 m/s")
+    draw = ReactiveEnv(n, "cpu", ReactiveConfig(seed=seed, shapes=(SHAPES.index(shape),) if shape else (0, 1, 2, 3)))
+    starts = draw.obj_pos.numpy().copy()
+    if start is not None:
+        start = np.asarray(start, dtype=float)
+        rel = start - draw.head.numpy()
+        flat = math.hypot(rel[0], rel[2])
+        if rel[2] < 0.3 or not (0.5 <= flat <= 10.0) or not (0.0 <= start[1] <= 4.0):
+            raise ThrowError(f"--throw-from {start.tolist()}: a throw must start in front of the character "
+                             f"(z > {draw.head.numpy()[2] + 0.3:.2f}), 0.5 to 10 m from the head horizontally and "
+                             f"0 to 4 m above the floor")
+        starts[:] = start
+    shapes = draw.shape.numpy()
+    return [Throw(int(shapes[i]), starts[i], draw.target.numpy()[i].copy(), float(speed)) for i in range(n)]
+
+
+class Recorder:
+    """Samples frames of the first `record` envs of a TimingEnv while it steps (a HandSim observer)."""
+
+    def __init__(self, env: TimingEnv, record: int, fps: float):
+        self.env, self.record, self.fps = env, record, fps
+        self.ms = 0  # simulated time [ms] of the state last seen
+        self.next_frame = 0
+        self.frames: dict[str, list] = {k: [] for k in ("t", "q", "wrist_pos", "wrist_rot", "arm_q", "obj_pos",
+                                                        "obj_rot", "touch", "soft_pos", "re_on", "pro_on")}
+        self.first_contact_ms = np.full(env.num_envs, -1)
+        self.contact_ms = np.zeros(env.num_envs, dtype=int)  # ms with an inside sensor active
+        self._arm_from = self._arm_to = env.reactive_env.q.cpu().numpy().copy()
+        self.active = np.ones(env.num_envs, dtype=bool)  # envs whose episode has not ended
+        self._tick_sub = 0
+
+    def begin_tick(self, arm_before: np.ndarray) -> None:
+        self._arm_from = arm_before
+        self._arm_to = self.env.reactive_env.q.cpu().numpy().copy()
+        self._tick_sub = 0
+
+    def frame_due(self) -> bool:
+        return self.ms == round(self.next_frame * 1000.0 / self.fps)
+
+    def __call__(self, state) -> None:  # after each substep
+        self.ms += 1
+        self._tick_sub += 1
+        d = self.env.sim.derived
+        touching = (d.contact_pen.numpy() > 0).any(axis=1) | (d.soft_count.numpy() > 0)
+        new = touching & (self.first_contact_ms < 0) & self.active
+        self.first_contact_ms[new] = self.ms
+        self.contact_ms += (d.touch_count.numpy()[:, :2].sum(1) > 0) & self.active
+        if self.frame_due():
+            self.sample(state)
+
+    def sample(self, state) -> None:
+        r, env = self.record, self.env
+        f = self.frames
+        frac = min(self._tick_sub / env.cfg.substeps_per_tick, 1.0)
+        f["t"].append(self.ms / 1000.0)
+        f["q"].append(state.q.numpy()[:r].copy())
+        f["wrist_pos"].append(state.wrist_pos.numpy()[:r].copy())
+        f["wrist_rot"].append(state.wrist_rot.numpy()[:r].copy())
+        f["arm_q"].append(((1 - frac) * self._arm_from + frac * self._arm_to)[:r])
+        f["obj_pos"].append(state.obj_pos.numpy()[:r].copy())
+        f["obj_rot"].append(state.obj_rot.numpy()[:r].copy())
+        f["touch"].append(env.sim.derived.touch.numpy()[:r] > 0)
+        if env.model.num_points:
+            f["soft_pos"].append(state.soft_pos.numpy()[:r].copy())
+        f["re_on"].append(env.re_on.cpu().numpy()[:r].copy())
+        f["pro_on"].append(env.pro_on.cpu().numpy()[:r].copy())
+        self.next_frame += 1
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Frames as arrays (frame, env, ...) (t: (frame,))."""
+        return {k: np.asarray(v) for k, v in self.frames.items() if len(v)}
+
+
+def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "soft", device: str = "cpu",
+                record: int = 1, fps: float = 60.0, max_s: float = 3.0, seed: int = 0, progress=None) -> dict:
+    """Run the pipeline on the throws as parallel envs; returns per-env results and the frames of the first
+    `record` envs. An env's episode ends as the timing environment ends it (caught = an inside sensor
+    touches the object when the proactive phase ends); frames go on until every env has ended."""
+    n = len(throws)
+    env = TimingEnv(n, reactive, proactive, device, TimingConfig(hand=hand, seed=seed, max_s=max_s))
+    env.auto_reset = False
+    t = lambda x, dt=torch.float32: torch.as_tensor(np.asarray(x), dtype=dt)  # noqa: E731
+    env.set_throws(t([th.shape for th in throws], torch.long), t([th.start for th in throws]),
+                   t([th.target for th in throws]), throws[0].speed)
+    vel0 = env.reactive_env.obj_vel.cpu().numpy().copy()
+    rec = Recorder(env, min(record, n), fps)
+    env.sim.observer = rec
+    rec.sample(env.sim.state)  # frame 0 at t = 0
+    ended = np.zeros(n, dtype=bool)
+    caught = np.zeros(n, dtype=bool)
+    end_ms = np.full(n, -1)
+    re_start, pro_start = np.full(n, -1), np.full(n, -1)
+    obs = env.get_observations()["policy"]
+    wall0 = time.perf_counter()
+    for _ in range(env.max_episode_length):
+        with torch.no_grad():
+            actions = meta(obs)
+        rec.begin_tick(env.reactive_env.q.cpu().numpy().copy())
+        was_re, was_pro = env.re_on.cpu().numpy().copy(), env.pro_on.cpu().numpy().copy()
+        obs_td, _, done, extras = env.step(actions)
+        obs = obs_td["policy"]
+        re_on, pro_on = env.re_on.cpu().numpy(), env.pro_on.cpu().numpy()
+        re_start[(re_on & ~was_re) & (re_start < 0)] = rec.ms
+        pro_start[(pro_on & ~was_pro) & (pro_start < 0)] = rec.ms
+        d = done.cpu().numpy() & ~ended
+        held = (wp.to_torch(env.sim.derived.touch_count)[:, :2].sum(1) > 0).cpu().numpy()
+        pro_end = pro_on & ((env.pro_time.cpu().numpy() >= env.cfg.hold_s - 1e-9))
+        caught[d] = (held & pro_end)[d]
+        end_ms[d] = rec.ms
+        ended |= d
+        rec.active = ~ended
+        if progress is not None:
+            progress(rec.ms / 1000.0)
+        if ended.all():
+            break
+    wall = time.perf_counter() - wall0
+    env.sim.observer = None
+    end_ms[~ended] = rec.ms
+    results = []
+    for i, th in enumerate(throws):
+        results.append({
+            **th.describe(), "start_velocity_m_s": [round(float(x), 4) for x in vel0[i]],
+            "caught": bool(caught[i]), "episode_end_s": float(end_ms[i]) / 1000.0, "ended": bool(ended[i]),
+            "reactive_start_s": _seconds(re_start[i]), "proactive_start_s": _seconds(pro_start[i]),
+            "first_contact_s": _seconds(rec.first_contact_ms[i]), "held_s": float(rec.contact_ms[i]) / 1000.0})
+    return {"results": results, "frames": rec.arrays(), "sim_s": rec.ms / 1000.0, "wall_s": wall,
+            "real_time_factor": rec.ms / 1000.0 / max(wall, 1e-9), "env": env}
+
+
+def _seconds(ms) -> float | None:
+    return float(ms) / 1000.0 if ms >= 0 else None

@@ -1,0 +1,51 @@
+"""The brains `warp-hand catch` runs: shipped (assets/policies/) or given policy files, and the heuristics.
+
+A policy folder holds TorchScript files written by `warp-hand train` (policy.pt, renamed):
+reactive.pt, proactive_soft.pt, proactive_skeleton.pt and timing.pt, each with the policy.json that
+training wrote beside it renamed to <name>.json.
+"""
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+
+from .heuristics import MetaHeuristic, RandomProactive
+
+
+class PolicyError(ValueError):
+    pass
+
+
+def shipped_dir() -> Path:
+    return Path(str(resources.files("warp_hand.assets") / "policies"))
+
+
+def policy_file(folder: str | Path | None, name: str) -> Path:
+    folder = Path(folder) if folder is not None else shipped_dir()
+    path = folder / f"{name}.pt"
+    if not path.is_file():
+        where = "the shipped policies (assets/policies/)" if folder == shipped_dir() else f"--policies {folder}"
+        raise PolicyError(f"no {name} policy in {where}: {path} is missing; train it (`warp-hand train "
+                          f"{name.split('_')[0]}`, see TRAINING.md) or use the heuristic brain where one exists "
+                          f"(--proactive heuristic, --meta heuristic)")
+    return path
+
+
+def load_brains(folder, hand: str, proactive: str, meta: str, reactive_obs: int, proactive_obs: int, seed: int = 0):
+    """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
+    from .train.run import CheckpointError, load_policy
+
+    try:
+        reactive = load_policy(str(policy_file(folder, "reactive")), reactive_obs, 7, "reactive")
+        if proactive == "trained":
+            pro = load_policy(str(policy_file(folder, f"proactive_{hand}")), proactive_obs, 17, "proactive")
+        else:
+            pro = RandomProactive(seed=seed)
+        if meta == "trained":
+            timing = load_policy(str(policy_file(folder, "timing")), 12, 2, "timing")
+        else:
+            timing = MetaHeuristic()
+    except CheckpointError as exc:
+        raise PolicyError(str(exc)) from None
+    return reactive, pro, timing
