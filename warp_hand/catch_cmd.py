@@ -110,6 +110,7 @@ def run_catch_cmd(a) -> int:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     res = run["results"]
+    contact = res[0]["first_contact_s"]
     caught = sum(r["caught"] for r in res)
     if batch:
         print(f"caught {caught} of {len(res)} throws ({100.0 * caught / len(res):.1f}%); "
@@ -119,7 +120,7 @@ def run_catch_cmd(a) -> int:
         r = res[0]
         print(f"{r['shape']} thrown from {r['start_m']} at {r['horizontal_speed_m_s']} m/s: "
               f"{'caught' if r['caught'] else 'not caught'}; first contact "
-              f"{'at %.3f s' % r['first_contact_s'] if r['first_contact_s'] is not None else 'never'}, "
+              f"{'never' if contact is None else f'at {contact:.3f} s'}, "
               f"held {r['held_s']:.3f} s; simulated {run['sim_s']:.2f} s at {run['real_time_factor']:.2f}x real "
               f"time; wrote {', '.join(written)} to {out}/")
     return 0

@@ -152,7 +152,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
         pro_start[(pro_on & ~was_pro) & (pro_start < 0)] = rec.ms
         d = done.cpu().numpy() & ~ended
         held = (wp.to_torch(env.sim.derived.touch_count)[:, :2].sum(1) > 0).cpu().numpy()
-        pro_end = pro_on & ((env.pro_time.cpu().numpy() >= env.cfg.hold_s - 1e-9))
+        pro_end = pro_on & (env.pro_time.cpu().numpy() >= env.cfg.hold_s - 1e-9)
         caught[d] = (held & pro_end)[d]
         end_ms[d] = rec.ms
         ended |= d
