@@ -94,3 +94,11 @@ def test_reset_of_a_subset_keeps_the_other_throws():
             assert not torch.equal(env.target[done], target[done])
             return
     raise AssertionError("no step ended some envs but not others")
+
+
+def test_no_throw_is_out_of_reach_at_its_start():
+    """Every throw passes through a point in reach, so none ends on the first step (a lob rising toward the
+    character moves away from the shoulder at first; that is not out of reach)."""
+    env = ReactiveEnv(256, "cpu", ReactiveConfig(seed=5))
+    _, _, done, _ = env.step(torch.zeros(256, 7))
+    assert not bool(done.any()), f"{int(done.sum())} of 256 throws ended on their first step"

@@ -30,7 +30,9 @@ class PPOConfig:
     schedule: str = "fixed"
     checkpoint_every: int = 50
     """Iterations between checkpoints."""
-    extra: dict = field(default_factory=dict)
+    env: dict = field(default_factory=dict)
+    """Overrides of the environment's settings (fields of ReactiveConfig, ProactiveConfig or TimingConfig),
+    e.g. {"route_max": 0.5}; lists become tuples."""
 
     def rsl_rl(self) -> dict:
         mlp = {"class_name": "MLPModel", "hidden_dims": [self.hidden] * self.num_layers,

@@ -7,6 +7,7 @@ A killed run resumes from latest.pt with --resume, curriculum lesson included.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import time
@@ -86,15 +87,28 @@ def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
     return act
 
 
-def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict):
+def env_config(cls, overrides: dict | None, **given):
+    """cls(**given) with the config file's "env" overrides; unknown names are errors."""
+    known = {f.name for f in dataclasses.fields(cls)}
+    overrides = dict(overrides or {})
+    bad = sorted(set(overrides) - known)
+    if bad:
+        raise ValueError(f"unknown {cls.__name__} setting(s) {', '.join(bad)}; known: {', '.join(sorted(known))}")
+    overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
+    return cls(**{**given, **overrides})
+
+
+def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
+             overrides: dict | None = None):
     if learner == "reactive":
         from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
 
-        return ReactiveEnv(num_envs, device, ReactiveConfig(seed=seed))
+        return ReactiveEnv(num_envs, device, env_config(ReactiveConfig, overrides, seed=seed))
     if learner == "proactive":
         from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
 
-        return ProactiveEnv(num_envs, device, ProactiveConfig(hand=hand, seed=seed, shapes=curriculum.shapes()))
+        return ProactiveEnv(num_envs, device, env_config(ProactiveConfig, overrides, hand=hand, seed=seed,
+                                                         shapes=curriculum.shapes()))
     from warp_hand.envs.proactive import ProactiveEnv
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingConfig, TimingEnv
@@ -105,7 +119,7 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
     probe = HandBuilder(hand).finalize(1, "cpu")
     reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
     proactive = load_policy(policies["proactive"], ProactiveEnv.obs_size(probe), 17, "proactive")
-    return TimingEnv(num_envs, reactive, proactive, device, TimingConfig(hand=hand, seed=seed))
+    return TimingEnv(num_envs, reactive, proactive, device, env_config(TimingConfig, overrides, hand=hand, seed=seed))
 
 
 def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed: int = 0, max_iterations: int = 100,
@@ -128,7 +142,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         if curriculum is not None and infos["curriculum"]:
             curriculum = ShapeCurriculum.from_state(infos["curriculum"])
         hand = infos["meta"]["hand"]
-    env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {})
+    env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
             "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs}
     torch_device = str(env.device)

@@ -68,6 +68,8 @@ class BatchedVecEnv:
         if not hasattr(self, "_tallies"):
             self._tallies = {}
         extras = step_extras(terms, names, done, time_out, episode_counts, self._tallies)
+        self.last_done = done.clone()  # per env, for evaluation (train/evaluate.py)
+        self.last_flags = {k: (v & done).clone() for k, v in episode_counts.items()}
         extras["log"].update(extra_log or {})
         if self.auto_reset:
             self._reset(done)

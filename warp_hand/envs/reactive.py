@@ -18,8 +18,8 @@ Rewards (weights -0.1, 0.35, 0.65 on the step terms):
   exponent; "no reward beyond 30 cm" and the range 0..1 give this as the intent);
 - r_forward = (e^(3 angle / 180) - 1) / (e^3 - 1), angle [deg] between the object's velocity and the palm
   normal (1 when the object flies straight into the palm);
-- terminal: +1 when the object hits the palm plate, -1 when it is out of reach (beyond the reach and
-  moving away, or below the lowest reachable height) or behind the shoulder.
+- terminal: +1 when the object hits the palm plate, -1 when it is out of reach (beyond the reach with
+  no point of its remaining path within it, or below the lowest reachable height) or behind the shoulder.
 
 One deviation: the palm hit pays palm_hit_reward = 10, not the thesis's +1. The step terms are positive
 (up to 1 per step), and the hit ends the episode, so with +1 a hit is worth less than dodging the object
@@ -165,6 +165,7 @@ class ReactiveEnv(BatchedVecEnv):
         path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
         inside = (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
         dist_route = (path - palm[:, None]).norm(dim=-1).min(dim=1).values
+        self._reachable_ahead = inside.any(dim=1)
         # 5 points evenly over the reachable section (the current position where none is reachable)
         idx = torch.arange(len(ts), device=self.device).expand(self.num_envs, -1)
         first = torch.where(inside, idx, len(ts)).min(dim=1).values
@@ -192,8 +193,9 @@ class ReactiveEnv(BatchedVecEnv):
         r_forward = (torch.exp(3.0 * angle / 180.0) - 1.0) / e3
         hit = self._palm_hit()
         rel = self.obj_pos - self.shoulder
-        away = (rel * self.obj_vel).sum(1) > 0
-        out = ((rel.norm(dim=1) > c.reach) & away) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)
+        # out of reach: beyond the reach with no reachable point left on its path (a lob rising toward the
+        # character moves away from the shoulder at first but still comes into reach), or below it
+        out = ((rel.norm(dim=1) > c.reach) & ~self._reachable_ahead) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)
         behind = rel[:, 2] < -0.05
         r_hit = hit.float()
         r_pos = torch.where(~hit & (out | behind), -torch.ones_like(dist), torch.zeros_like(dist))
