@@ -90,3 +90,29 @@ def test_max_minutes_stops_early_and_still_exports(tmp_path):
     summary = train("reactive", str(tmp_path / "r"), num_envs=2, max_iterations=500, progress=False, max_minutes=1e-9)
     assert summary["iterations"] == 1 and summary["env_steps"] == 2 * 24
     assert (tmp_path / "r" / "policy.pt").is_file() and (tmp_path / "r" / "model_0.pt").is_file()
+
+
+def test_evaluate_plays_one_episode_per_env_and_round(trained):
+    """Success per shape counts each env's first episode of a round; against an independent count of palm
+    hits from the same envs and seed stepped by hand."""
+    from warp_hand.train.evaluate import evaluate
+    from warp_hand.train.run import load_policy
+
+    from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
+
+    root, _ = trained
+    policy = str(root / "reactive" / "policy.pt")
+    res = evaluate("reactive", policy, num_envs=16, episodes=16, seed=3)
+    assert res["episodes"] == 16 and sum(v["episodes"] for v in res["per_shape"].values()) == 16
+    env = ReactiveEnv(16, "cpu", ReactiveConfig(seed=3))
+    act = load_policy(policy, env.obs_dim, 7, "reactive")
+    env.auto_reset = False
+    obs = env.reset()["policy"]
+    hit, ended = torch.zeros(16, dtype=torch.bool), torch.zeros(16, dtype=torch.bool)
+    for _ in range(env.max_episode_length + 1):
+        o, _, done, _ = env.step(act(obs))
+        obs = o["policy"]
+        hit |= done & ~ended & env._palm_hit()
+        ended |= done
+    assert ended.all()
+    assert res["success"] == pytest.approx(hit.float().mean().item())

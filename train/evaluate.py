@@ -26,25 +26,62 @@ def _shapes(env, learner: str) -> torch.Tensor:
 def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int = 1024, device: str = "cpu",
              hand: str = "soft", seed: int = 1, env_overrides: dict | None = None, policies: dict | None = None,
              max_steps: int = 100_000) -> dict:
-    """{"success": overall share, "episodes": n, "per_shape": {shape: {"episodes", "success"}}} over the first
-    `episodes` finished episodes (all four shapes thrown; seed differs from training's default 0)."""
+    """{"success": overall share, "episodes": n, "per_shape": {shape: {"episodes", "success"}}} over rounds of
+    num_envs episodes, one per env, until at least `episodes` (all four shapes thrown; the seed differs from
+    training's default 0, so the throws are new)."""
     env = make_env(learner, num_envs, device, seed, hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), policies or {},
                    env_overrides)
     act = load_policy(policy_path, env.obs_dim, env.num_actions, learner)
     flag = SUCCESS[learner]
     count = torch.zeros(4, dtype=torch.long)
     wins = torch.zeros(4, dtype=torch.long)
-    obs = env.reset()["policy"]
-    for _ in range(max_steps):
+    env.auto_reset = False  # every env plays exactly one episode per round: no bias toward short episodes
+    for _ in range(-(-episodes // num_envs)):
+        obs = env.reset()["policy"]
         shapes = _shapes(env, learner).cpu()
-        obs_td, _, _, _ = env.step(act(obs))
-        obs = obs_td["policy"]
-        done, ok = env.last_done.cpu(), env.last_flags[flag].cpu()
-        count += torch.bincount(shapes[done], minlength=4)
-        wins += torch.bincount(shapes[done & ok], minlength=4)
-        if int(count.sum()) >= episodes:
-            break
+        ended = torch.zeros(num_envs, dtype=torch.bool)
+        ok = torch.zeros(num_envs, dtype=torch.bool)
+        for _ in range(max_steps):
+            obs_td, _, _, _ = env.step(act(obs))
+            obs = obs_td["policy"]
+            new = env.last_done.cpu() & ~ended
+            ok |= new & env.last_flags[flag].cpu()
+            ended |= new
+            if bool(ended.all()):
+                break
+        count += torch.bincount(shapes, minlength=4)
+        wins += torch.bincount(shapes[ok], minlength=4)
     per = {SHAPES[k]: {"episodes": int(count[k]), "success": float(wins[k]) / max(int(count[k]), 1)}
            for k in range(4) if count[k] > 0}
     return {"learner": learner, "policy": policy_path, "episodes": int(count.sum()),
             "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
+
+
+def main(argv=None) -> int:
+    import argparse
+    import json
+
+    p = argparse.ArgumentParser(prog="python -m warp_hand.train.evaluate", description=__doc__)
+    p.add_argument("learner", choices=tuple(SUCCESS))
+    p.add_argument("policy", help="policy.pt")
+    p.add_argument("--episodes", type=int, default=1024)
+    p.add_argument("--num-envs", type=int, default=256)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--env", default=None, metavar="JSON", help='environment overrides, e.g. \'{"route_max": 0.6}\'')
+    p.add_argument("--reactive-policy", default=None)
+    p.add_argument("--proactive-policy", default=None)
+    a = p.parse_args(argv)
+    import warp as wp
+
+    wp.config.quiet = True
+    res = evaluate(a.learner, a.policy, a.num_envs, a.episodes, a.device, a.hand, a.seed,
+                   json.loads(a.env) if a.env else None,
+                   {"reactive": a.reactive_policy, "proactive": a.proactive_policy})
+    print(json.dumps(res, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
