@@ -125,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--soft", action="store_true", help="the hand with the soft muscle layer (default: skeleton)")
     p.add_argument("--no-profile", action="store_true", help="skip the per-kernel timing pass")
     a = p.parse_args(argv)
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines
     wp.init()
     try:
         dev = wp.get_device(a.device)

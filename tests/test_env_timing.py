@@ -65,3 +65,21 @@ def test_with_no_brain_started_only_the_terminal_terms_pay():
         assert torch.all(rew[done & ~tout] == -1.0) and torch.all(rew[tout] == 0.0)
         ended += int(done.sum())
     assert ended >= 6
+
+
+def test_the_reactive_brain_sees_each_tick():
+    """The frozen reactive policy gets the reactive env's observation of the current tick: the object's
+    position in it (columns 16-18, relative to the shoulder) follows the simulated object."""
+    seen = []
+
+    def recording_arm(obs):
+        seen.append(obs.clone())
+        return torch.zeros(obs.shape[0], 7)
+
+    env = TimingEnv(2, recording_arm, RandomProactive(), "cpu", TimingConfig(hand="skeleton"))
+    seen.clear()
+    for _ in range(3):
+        env.step(torch.tensor([[1.0, -1.0], [1.0, -1.0]]))
+        obj = env.reactive_env.obj_pos - env.reactive_env.shoulder
+        assert torch.allclose(seen[-1][:, 16:19], obj, atol=0.15)  # one 17 ms tick of flight at most
+    assert not torch.allclose(seen[0][:, 16:19], seen[-1][:, 16:19])

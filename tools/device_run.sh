@@ -6,10 +6,10 @@ export PYTHONPATH=/tmp/pkg:/tmp/site PYTHONUNBUFFERED=1
 rm -rf /tmp/pkg && mkdir -p /tmp/pkg && cp -r warp_hand /tmp/pkg/ && cp -r kernels assets train /tmp/pkg/warp_hand/
 OUT=${OUT:-/tmp/out}; mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv | tee "$OUT/gpu.txt"
-python -c "import warp, torch; warp.config.quiet=True; warp.init(); print('warp', warp.__version__, 'torch', torch.__version__)" | tee -a "$OUT/gpu.txt"
+python -c "import warp, torch; warp.config.log_level=warp.LOG_WARNING; warp.init(); print('warp', warp.__version__, 'torch', torch.__version__)" | tee -a "$OUT/gpu.txt"
 python - <<'PY' | tee -a "$OUT/gpu.txt"
 import time, warp as wp
-wp.config.quiet = True
+wp.config.log_level = wp.LOG_WARNING
 n = 1 << 28  # 1 GiB of float32
 a = wp.zeros(n, dtype=float, device="cuda"); b = wp.zeros(n, dtype=float, device="cuda")
 for _ in range(3): wp.copy(b, a)

@@ -75,7 +75,7 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines
     res = evaluate(a.learner, a.policy, a.num_envs, a.episodes, a.device, a.hand, a.seed,
                    json.loads(a.env) if a.env else None,
                    {"reactive": a.reactive_policy, "proactive": a.proactive_policy})

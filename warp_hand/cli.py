@@ -8,7 +8,7 @@ import sys
 def _device_ok(name: str) -> str | None:
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines
     wp.init()
     try:
         wp.get_device(name)

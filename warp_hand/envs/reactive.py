@@ -13,7 +13,7 @@ lies within the reach.
 Rewards (weights -0.1, 0.35, 0.65 on the step terms):
 - r_disp = (1 - dist / maxDist) * (2 d_shoulder + 0.7 d_elbow + 0.3 d_wrist), d = summed |angle change|
   [rad] of the joint's DOFs this step, dist = object-palm distance, maxDist = its value at the throw;
-- r_route = (e^(3 (1 - distRoute / 0.3)) - 1) / (e^3 - 1) for distRoute < 0.3 m, else 0, distRoute the
+- r_route = (e^(3 (1 - distRoute / R)) - 1) / (e^3 - 1) for distRoute < R, else 0 (R = route_max), distRoute the
   palm's distance to the object's remaining trajectory (the thesis prints dist/distRoute inside the
   exponent; "no reward beyond 30 cm" and the range 0..1 give this as the intent);
 - r_forward = (e^(3 angle / 180) - 1) / (e^3 - 1), angle [deg] between the object's velocity and the palm
@@ -21,7 +21,8 @@ Rewards (weights -0.1, 0.35, 0.65 on the step terms):
 - terminal: +1 when the object hits the palm plate, -1 when it is out of reach (beyond the reach with
   no point of its remaining path within it, or below the lowest reachable height) or behind the shoulder.
 
-One deviation: the palm hit pays palm_hit_reward = 10, not the thesis's +1. The step terms are positive
+Two deviations, measured or argued where they are set: r_route reaches 60 cm, not 30 (route_max), and
+the palm hit pays palm_hit_reward = 10, not the thesis's +1. The step terms are positive
 (up to 1 per step), and the hit ends the episode, so with +1 a hit is worth less than dodging the object
 and collecting the step terms until it flies past (about 0.9 / (1 - 0.9) = 9 at gamma 0.9).
 10 makes a hit worth at least as much as any sequence of step rewards.
@@ -62,7 +63,10 @@ class ReactiveConfig:
     reach: float = 0.75
     """Arm reach from the shoulder [m] (35 + 25 cm arm, palm centre 6 cm into the 20 cm hand, minus margin)."""
     min_reach: float = 0.3
-    route_max: float = 0.30
+    route_max: float = 0.60
+    """r_route's range [m] (thesis: 0.30). Measured, same seed, 1024 envs, 400 iterations (9.8M steps) on the
+    CPU: 0.30 reaches 48.5% deterministic palm hits on 4096 new throws, 0.60 reaches 93.8%. Beyond its
+    range r_route gives no gradient, and at 0.30 most palms start outside it."""
     weights: tuple[float, float, float] = (-0.1, 0.35, 0.65)
     palm_hit_reward: float = 10.0
     """Terminal reward of a palm hit (thesis: 1; see the module docstring for why we pay more)."""

@@ -111,6 +111,7 @@ class TimingEnv(BatchedVecEnv):
         self.pro_on |= starting
         self.pro_timer = torch.where(starting, torch.full_like(self.pro_timer, c.proactive_period_s), self.pro_timer)
         # reactive brain: 3 degrees per tick on the arm, the wrist follows over the tick
+        re._observe()  # the reactive brain sees this tick's arm and object
         with torch.no_grad():
             re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * self.re_on[:, None]
         q_old = re.q.clone()

@@ -1,0 +1,32 @@
+"""The shipped policies (assets/policies/): each loads, fits its environment and runs in it; the reactive
+brain still hits the palm on new throws as TRAINING.md reports."""
+import json
+
+import pytest
+from warp_hand.train.evaluate import evaluate
+
+from warp_hand.policies import shipped_dir
+
+SHIPPED = sorted(p.stem for p in shipped_dir().glob("*.pt"))
+
+
+def test_every_shipped_policy_has_its_training_record():
+    assert SHIPPED, "no policy is shipped"
+    for name in SHIPPED:
+        meta = json.loads((shipped_dir() / f"{name}.json").read_text())
+        assert name.split("_")[0] == meta["learner"]
+        if meta["learner"] == "proactive":
+            assert name == f"proactive_{meta['hand']}"
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_policy_runs_in_its_environment(name):
+    meta = json.loads((shipped_dir() / f"{name}.json").read_text())
+    learner = meta["learner"]
+    policies = {k: str(shipped_dir() / f"{k}.pt") for k in ("reactive",)}
+    policies["proactive"] = str(shipped_dir() / f"proactive_{meta['hand']}.pt")
+    res = evaluate(learner, str(shipped_dir() / f"{name}.pt"), num_envs=64, episodes=64, hand=meta["hand"],
+                   seed=7, env_overrides=meta["ppo"].get("env"), policies=policies)
+    assert res["episodes"] == 64
+    if learner == "reactive":  # TRAINING.md: 93.8% on 4096 throws; 64 throws leave room for chance
+        assert res["success"] > 0.8, res
