@@ -60,7 +60,7 @@ def camera_for(frames: dict, env: int, arm: ArmSpec, palm: np.ndarray):
     pts += list(obj[near]) if near.any() else [obj[-1]]
     pts = np.array(pts)
     lo, hi = pts.min(0), pts.max(0)
-    centre = (lo + hi) / 2
+    centre = 0.5 * (lo + hi) / 2 + 0.5 * palm  # the hand nearer the middle of the picture
     radius = max(float(np.linalg.norm(hi - lo)) / 2, 0.35)
     direction = np.array([-0.55, 0.35, 1.0])
     direction /= np.linalg.norm(direction)
