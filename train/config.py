@@ -23,6 +23,8 @@ class PPOConfig:
     entropy_coef: float = 0.01
     """Table 6.1's beta: 0.01 proactive, 0.001 reactive, 0.01 timing."""
     obs_normalization: bool = True
+    init_noise_std: float = 1.0
+    """Initial standard deviation of the Gaussian actions (rsl-rl's init_std)."""
     num_steps_per_env: int = 24
     """Rollout length per env and iteration (ours: Table 6.1's buffer sizes are for one CPU env)."""
     num_mini_batches: int = 4
@@ -46,14 +48,19 @@ class PPOConfig:
                           "gamma": self.gamma, "lam": self.lam, "entropy_coef": self.entropy_coef,
                           "learning_rate": self.learning_rate, "max_grad_norm": self.max_grad_norm,
                           "schedule": self.schedule},
-            "actor": {**copy.deepcopy(mlp), "distribution_cfg": {"class_name": "GaussianDistribution"}},
+            "actor": {**copy.deepcopy(mlp), "distribution_cfg": {"class_name": "GaussianDistribution",
+                                                                   "init_std": self.init_noise_std}},
             "critic": copy.deepcopy(mlp),
         }
 
 
 def default_config(learner: str) -> PPOConfig:
     if learner == "proactive":
-        return PPOConfig(hidden=256, entropy_coef=0.01)
+        # Most finger actions add |a| * 60 degrees (Table 5.1's add-absolute DOFs), so with std 1 every
+        # decision closes the fingers by about 48 degrees and the hand is a fist before the object arrives
+        # (measured: every episode of the first 40 iterations dropped the object, r_inside about 0).
+        # At 0.3 a random decision closes about 14 degrees.
+        return PPOConfig(hidden=256, entropy_coef=0.01, init_noise_std=0.3)
     if learner == "reactive":
         return PPOConfig(hidden=64, entropy_coef=0.001)
     if learner == "timing":
