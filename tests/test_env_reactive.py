@@ -66,11 +66,15 @@ def test_reward_terms():
     env.obj_pos[:] = palm + normal * 0.5
     terms = env._rewards(moved, palm, normal)
     assert torch.allclose(terms[:, 2], torch.zeros(2), atol=1e-4)
-    # a path that passes 40 cm from the palm earns no route reward
+    # a path that passes beyond route_max from the palm earns no route reward; at half of it, the formula
     side = torch.nn.functional.normalize(torch.cross(normal, torch.tensor([0.0, 1.0, 0.0]).expand(2, 3), dim=1), dim=1)
-    env.obj_pos[:] = palm + side * 0.4 + normal * 0.5
+    R = env.cfg.route_max
+    env.obj_pos[:] = palm + side * (R + 0.05) + normal * 0.5
     env.obj_vel[:] = -normal * 2.0
     assert torch.all(env._rewards(moved, palm, normal)[:, 1] == 0.0)
+    env.obj_pos[:] = palm + side * (R / 2) + normal * 0.5
+    half = (math.exp(1.5) - 1) / (math.exp(3) - 1)
+    assert torch.allclose(env._rewards(moved, palm, normal)[:, 1], torch.full((2,), half), atol=1e-3)
     # displacement is penalised more as the object comes closer
     moved[:, 0] = 0.05
     env.obj_pos[:] = palm + normal * 0.1

@@ -121,12 +121,19 @@ class HandSim:
         if self.use_graph and not model.device.is_cuda:
             raise ValueError("CUDA graphs need a CUDA device")
         self._graph = None
+        self._recording: list | None = None
+        self._commands = None  # CPU: the recorded launches of a policy step (two substep parities)
         self.observer = None
         """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
         an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
 
     # --- one substep, kernel by kernel --------------------------------------------------------
     def _launch(self, name, kernel, dim, inputs, outputs):
+        if self._recording is not None:  # build a replayable command (see _replay_step)
+            cmd = wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device,
+                            record_cmd=True)
+            self._recording.append(cmd.launch)
+            return
         if self.timers is None:
             wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
             return
@@ -147,7 +154,7 @@ class HandSim:
 
     def _sensors(self, s: HandState) -> None:
         m, d = self.model, self.derived
-        d.touch_count.zero_()
+        self._zero(d.touch_count)
         self._launch("sensors", touch_sensors, (m.num_envs, m.num_sensors),
                      inputs=[m.sensor_bone, m.sensor_pos, m.sensor_group, m.sensors.radius, m.obj_shape, m.obj_size,
                              d.body_pos, d.body_rot, s.obj_pos, s.obj_rot],
@@ -167,7 +174,7 @@ class HandSim:
                      outputs=[d.contact_point, d.contact_normal, d.contact_pen, d.contact_bone_vel])
         self._sensors(s0)
         if m.num_points:
-            d.soft_count.zero_()
+            self._zero(d.soft_count)
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
                          inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
                                  p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape,
@@ -197,12 +204,51 @@ class HandSim:
                      inputs=[h, s0.wrist_pos, s0.wrist_rot, c.wrist_vel_cmd, c.wrist_omega_cmd],
                      outputs=[s1.wrist_pos, s1.wrist_rot, s1.wrist_vel, s1.wrist_omega])
 
-    def _policy_step(self) -> None:
+    def _zero(self, a: wp.array) -> None:
+        if self._recording is not None:
+            self._recording.append(a.zero_)
+        else:
+            a.zero_()
+
+    def _record(self, fn, *args) -> list:
+        self._recording = []
+        try:
+            fn(*args)
+            return self._recording
+        finally:
+            self._recording = None
+
+    def _replay_step(self) -> None:
+        """The CPU path: every launch of a policy step recorded once with its arguments packed (warp's
+        record_cmd) and replayed, as packing the arguments costs more than the kernels at a few envs. The
+        arrays never change, so the commands stay valid; substeps alternate between two recorded parities."""
+        if self._commands is None:
+            targets = self._record(self._targets)
+            even = self._record(self.substep, self.state, self._next)
+            odd = self._record(self.substep, self._next, self.state)
+            self._commands = (targets, even, odd)
+        targets, even, odd = self._commands
+        for c in targets:
+            c()
+        s0, s1 = self.state, self._next
+        for k in range(self.substeps):
+            for c in (even if k % 2 == 0 else odd):
+                c()
+            s0, s1 = s1, s0
+            if self.observer is not None:
+                self.observer(s0)
+        if s0 is not self.state:
+            self.state.assign(s0)
+
+    def _targets(self) -> None:
         m = self.model
         self._launch("targets", process_targets, (m.num_envs, m.num_links),
                      inputs=[m.link_coupled_to, m.link_coupling_ratio, m.link_qmin, m.link_qmax,
                              self.control.q_target],
                      outputs=[self.derived.pd_target])
+
+    def _policy_step(self) -> None:
+        self._targets()
         s0, s1 = self.state, self._next
         for _ in range(self.substeps):
             self.substep(s0, s1)
@@ -215,7 +261,10 @@ class HandSim:
     def step(self) -> None:
         """Advance every env by substeps * dt seconds."""
         if not self.use_graph or self.observer is not None:
-            self._policy_step()
+            if self.timers is None and not self.model.device.is_cuda:
+                self._replay_step()
+            else:
+                self._policy_step()
             return
         if self._graph is None:
             wp.force_load(device=self.model.device)
