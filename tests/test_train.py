@@ -116,3 +116,21 @@ def test_evaluate_plays_one_episode_per_env_and_round(trained):
         ended |= done
     assert ended.all()
     assert res["success"] == pytest.approx(hit.float().mean().item())
+
+
+def test_torchrun_data_parallel_path_on_the_cpu(tmp_path):
+    """The distributed path (issue 5 item 5) as a CPU dry run: two processes under torchrun with gloo,
+    rsl-rl's parameter broadcast and gradient all-reduce, one checkpoint and policy from rank 0."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "dist"
+    cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc-per-node", "2", "--master-port", "29533",
+           "-m", "warp_hand.train", "reactive", "--num-envs", "4", "--max-iterations", "3", "--out", str(out),
+           "--no-progress"]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.count("trained reactive for 3 iterations") == 1  # rank 0 reports
+    meta = json.loads((out / "policy.json").read_text())
+    assert meta["world_size"] == 2 and meta["env_steps"] == 2 * 3 * 24 * 4
+    assert read_checkpoint(str(out / "latest.pt"), "reactive")["meta"]["world_size"] == 2

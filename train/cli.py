@@ -45,6 +45,8 @@ def run(a, error) -> int:
                         starts, progress=not a.no_progress, max_minutes=a.max_minutes)
     except (CheckpointError, ValueError) as exc:
         error(str(exc))
+    if summary.get("rank", 0) != 0:  # torchrun: rank 0 reports
+        return 0
     print(f"trained {summary['learner']} for {summary['iterations']} iterations ({summary['env_steps']:,} env-steps "
           f"in {summary['wall_s']:.1f} s); wrote {a.out or 'runs/' + a.learner}/policy.pt")
     return 0

@@ -30,11 +30,31 @@ class _TimeUp(Exception):
     """Raised by the iteration callback when --max-minutes has passed."""
 
 
+def world() -> tuple[int, int, int]:
+    """(world size, global rank, local rank) from torchrun's environment; (1, 0, 0) without it."""
+    return int(os.getenv("WORLD_SIZE", "1")), int(os.getenv("RANK", "0")), int(os.getenv("LOCAL_RANK", "0"))
+
+
 class Runner(OnPolicyRunner):
-    """rsl-rl's runner with atomic checkpoints that carry our metadata and the curriculum state."""
+    """rsl-rl's runner with atomic checkpoints that carry our metadata and the curriculum state.
+
+    Under torchrun (WORLD_SIZE > 1) rsl-rl runs data-parallel: one simulator per process, gradients
+    all-reduced, logs and checkpoints from rank 0. rsl-rl only knows NCCL on CUDA; on the CPU this runner
+    uses gloo, for dry runs of the distributed path."""
 
     meta: dict
     curriculum: ShapeCurriculum | None
+
+    def _configure_multi_gpu(self) -> None:
+        size, rank, local = world()
+        if size > 1 and str(self.device) == "cpu":
+            self.gpu_world_size, self.gpu_global_rank, self.gpu_local_rank = size, rank, local
+            self.is_distributed = True
+            self.cfg["multi_gpu"] = {"global_rank": rank, "local_rank": local, "world_size": size}
+            if not torch.distributed.is_initialized():
+                torch.distributed.init_process_group(backend="gloo", rank=rank, world_size=size)
+            return
+        super()._configure_multi_gpu()
 
     def save(self, path: str, infos: dict | None = None) -> None:
         saved = self.alg.save()
@@ -130,6 +150,12 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     stops after the first iteration that ends past that wall time, and is saved and exported as if
     max_iterations had been reached."""
     cfg = load_overrides(default_config(learner), config)
+    size, rank, local = world()
+    if size > 1:  # torchrun: one simulator per process and GPU, different throws on each
+        if device.startswith("cuda"):
+            device = f"cuda:{local}"
+        seed += 1000 * rank
+        progress = progress and rank == 0
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):
@@ -144,7 +170,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         hand = infos["meta"]["hand"]
     env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
-            "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs}
+            "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs, "world_size": size}
     torch_device = str(env.device)
     runner = Runner(env, cfg.rsl_rl(), log_dir=str(out_dir), device=torch_device)
     runner.meta, runner.curriculum = meta, curriculum
@@ -177,8 +203,12 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         if bar is not None:
             bar.set_postfix(env_steps_s=f"{rate:,.0f}", lesson=curriculum.lesson if curriculum else "-")
             bar.update(1)
-        if max_minutes is not None and now - t0 > 60.0 * max_minutes:
-            raise _TimeUp
+        if max_minutes is not None:
+            up = torch.tensor([float(now - t0 > 60.0 * max_minutes)], device=torch_device)
+            if size > 1:  # every rank stops at the same iteration, or the next all-reduce would hang
+                torch.distributed.all_reduce(up, op=torch.distributed.ReduceOp.MAX)
+            if up.item() > 0:
+                raise _TimeUp
 
     runner.iteration_callbacks.append(on_iteration)
     t0 = time.perf_counter()
@@ -190,10 +220,16 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     done_its = runner.current_learning_iteration + 1 - start_it
     if bar is not None:
         bar.close()
+    if size > 1:
+        if torch.distributed.is_initialized():
+            torch.distributed.barrier()
+        if rank != 0:  # rank 0 saves and exports
+            return {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
+                    "env_steps": steps_per_it * done_its * size, "wall_s": wall, "rank": rank}
     runner.save(str(out_dir / f"model_{runner.current_learning_iteration}.pt"))
     runner.export_policy_to_jit(str(out_dir), "policy.pt")
     summary = {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
-               "env_steps": steps_per_it * done_its, "wall_s": wall,
+               "env_steps": steps_per_it * done_its * size, "wall_s": wall,
                "curriculum": curriculum.state_dict() if curriculum else None}
     tmp = out_dir / "policy.json.part"
     tmp.write_text(json.dumps(summary, indent=1))

@@ -70,7 +70,8 @@ class HandScene:
             self.muscle = _polydata(self.soft.rest, self.soft.faces)
             self.muscle["displacement [mm]"] = np.zeros(self.soft.num_points)
             plotter.add_mesh(self.muscle, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
-                             smooth_shading=True, scalar_bar_args={"title": "soft point displacement [mm]", "vertical": True,
+                             smooth_shading=True,
+                             scalar_bar_args={"title": "soft point displacement [mm]", "vertical": True,
                                               "position_x": 0.88, "position_y": 0.2, "height": 0.6})
             self.cloud = None
             if points:
