@@ -35,26 +35,37 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
     flag = SUCCESS[learner]
     count = torch.zeros(4, dtype=torch.long)
     wins = torch.zeros(4, dtype=torch.long)
+    angles = []
     env.auto_reset = False  # every env plays exactly one episode per round: no bias toward short episodes
     for _ in range(-(-episodes // num_envs)):
         obs = env.reset()["policy"]
         shapes = _shapes(env, learner).cpu()
         ended = torch.zeros(num_envs, dtype=torch.bool)
         ok = torch.zeros(num_envs, dtype=torch.bool)
+        angle = torch.full((num_envs,), float("nan"))
         for _ in range(max_steps):
             obs_td, _, _, _ = env.step(act(obs))
             obs = obs_td["policy"]
             new = env.last_done.cpu() & ~ended
-            ok |= new & env.last_flags[flag].cpu()
+            hit = new & env.last_flags[flag].cpu()
+            ok |= hit
+            if learner == "reactive":  # off head-on at the palm hit [deg] (Section 6.7)
+                angle = torch.where(hit, 180.0 - env.last_angle.cpu(), angle)
             ended |= new
             if bool(ended.all()):
                 break
+        angles.append(angle[ok])
         count += torch.bincount(shapes, minlength=4)
         wins += torch.bincount(shapes[ok], minlength=4)
     per = {SHAPES[k]: {"episodes": int(count[k]), "success": float(wins[k]) / max(int(count[k]), 1)}
            for k in range(4) if count[k] > 0}
-    return {"learner": learner, "policy": policy_path, "episodes": int(count.sum()),
-            "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
+    res = {"learner": learner, "policy": policy_path, "episodes": int(count.sum()),
+           "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
+    if learner == "reactive":
+        a = torch.cat(angles)
+        res["hit_angle_off_head_on_deg"] = {"mean": float(a.mean()) if len(a) else None,
+                                            "median": float(a.median()) if len(a) else None}
+    return res
 
 
 def main(argv=None) -> int:

@@ -68,6 +68,8 @@ class ReactiveConfig:
     CPU: 0.30 reaches 48.5% deterministic palm hits on 4096 new throws, 0.60 reaches 93.8%. Beyond its
     range r_route gives no gradient, and at 0.30 most palms start outside it."""
     weights: tuple[float, float, float] = (-0.1, 0.35, 0.65)
+    disp_scaled_by_distance: bool = True
+    """r_disp scaled by (1 - dist / maxDist) as Eq. 5.1; False: a constant penalty (the ablation of Section 6.7)."""
     palm_hit_reward: float = 10.0
     """Terminal reward of a palm hit (thesis: 1; see the module docstring for why we pay more)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
@@ -187,7 +189,7 @@ class ReactiveEnv(BatchedVecEnv):
         dist = (self.obj_pos - palm).norm(dim=1)
         js, je, jw = c.joint_weights
         raw = js * moved[:, :3].sum(1) + je * moved[:, 3:5].sum(1) + jw * moved[:, 5:].sum(1)
-        r_disp = (1.0 - dist / self.max_dist).clamp(0.0, 1.0) * raw
+        r_disp = (1.0 - dist / self.max_dist).clamp(0.0, 1.0) * raw if c.disp_scaled_by_distance else raw
         _, dist_route = self.route(palm)
         e3 = math.exp(3.0) - 1.0
         r_route = torch.where(dist_route < c.route_max, (torch.exp(3.0 * (1.0 - dist_route / c.route_max)) - 1) / e3,
@@ -195,6 +197,7 @@ class ReactiveEnv(BatchedVecEnv):
         v = self.obj_vel / self.obj_vel.norm(dim=1, keepdim=True).clamp(min=1e-9)
         angle = torch.rad2deg(torch.acos((v * normal).sum(1).clamp(-1.0, 1.0)))
         r_forward = (torch.exp(3.0 * angle / 180.0) - 1.0) / e3
+        self.last_angle = angle  # [deg] between the object's velocity and the palm normal (180: head-on)
         hit = self._palm_hit()
         rel = self.obj_pos - self.shoulder
         # out of reach: beyond the reach with no reachable point left on its path (a lob rising toward the
