@@ -93,3 +93,32 @@ def test_training_killed_with_sigkill_resumes_from_its_last_checkpoint(tmp_path)
     summary = train("reactive", str(out), num_envs=4, max_iterations=2, resume=str(out / "latest.pt"),
                     config=str(cfg), progress=False)
     assert summary["start_iteration"] == last + 1 and summary["iterations"] == last + 3
+
+
+def test_random_actions_in_the_three_environments_stay_finite():
+    """The CPU version of issue 9's long run: episodes of random actions in each environment, no NaN in
+    observations or rewards, no env reset for a non-finite state, object speeds physical."""
+    from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
+    from warp_hand.envs.reactive import ReactiveEnv
+    from warp_hand.envs.timing import TimingConfig, TimingEnv
+    from warp_hand.heuristics import RandomProactive
+
+    gen = torch.Generator().manual_seed(0)
+
+    def rand(n, k):
+        return torch.rand(n, k, generator=gen) * 2 - 1
+
+    envs = [(ReactiveEnv(64, "cpu"), 300),
+            (ProactiveEnv(16, "cpu", ProactiveConfig(hand="skeleton", seed=2)), 60),
+            (TimingEnv(4, lambda o: rand(o.shape[0], 7), RandomProactive(seed=1), "cpu",
+                       TimingConfig(hand="skeleton", seed=3)), 120)]
+    for env, steps in envs:
+        ends = 0
+        for _ in range(steps):
+            obs, rew, done, extras = env.step(rand(env.num_envs, env.num_actions))
+            assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rew).all(), type(env).__name__
+            assert float(extras["log"].get("/episode/nonfinite_resets", 0.0)) == 0.0
+            ends += int(done.sum())
+        assert ends >= env.num_envs, f"{type(env).__name__}: only {ends} episodes ended"
+        if hasattr(env, "sim"):
+            assert np.linalg.norm(env.sim.state.obj_vel.numpy(), axis=1).max() < 15.0
