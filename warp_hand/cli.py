@@ -30,6 +30,9 @@ def main(argv: list[str] | None = None) -> int:
     from .catch_cmd import add_parser as add_catch
 
     add_catch(sub)
+    from .eval_cmd import add_parser as add_eval
+
+    add_eval(sub)
     from .inspect_cmd import add_parser as add_inspect
 
     add_inspect(sub)
@@ -60,6 +63,13 @@ def main(argv: list[str] | None = None) -> int:
         from .catch_cmd import main_catch
 
         return main_catch(a, p.error)
+    if a.command == "eval":
+        err = _device_ok(a.device)
+        if err:
+            p.error(err)
+        from .eval_cmd import main_eval
+
+        return main_eval(a, p.error)
     if a.command == "train":
         err = _device_ok(a.device)
         if err:

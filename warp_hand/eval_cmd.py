@@ -1,0 +1,237 @@
+"""`warp-hand eval`: the thesis's experiments (Sections 6.3 to 6.7) on fixed seeds, the same throws for every
+configuration; writes REPORT.md, results.csv, results.json and PNG plots into --out.
+
+A configuration whose policy file is missing is skipped and the report says which file it needs.
+Policy files are looked up in --policies first, then among the shipped ones (assets/policies/):
+proactive_skeleton.pt, proactive_soft.pt, timing.pt, reactive.pt and, for 6.7, reactive_forward05.pt and
+reactive_constdisp.pt (each with the .json that training wrote, whose "env" settings are used).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from .evaluation import METRICS, SHAPES
+
+THESIS = {
+    "6.3": "Trained proactive brain against the heuristic (random) one on the skeleton hand: the trained brain "
+           "catches more naturally; the heuristic one moves the fingers erratically.",
+    "6.4": "The same on the soft hand: the trained brain grasps the object; the heuristic brain's motion is "
+           "unnatural.",
+    "6.5": "Soft hand against skeleton hand, each with its own trained brain: the soft hand holds objects more "
+           "stably and looks more natural (user study).",
+    "6.6": "Trained meta brain against the heuristic (reactive at once, proactive at 24 cm): the heuristic "
+           "catches most of the time; the trained meta brain sometimes starts the proactive brain too early.",
+    "6.7": "Reactive rewards: with palm-forward weight 0.5 the palm reaches the route but meets the object at "
+           "nearly a right angle, 0.65 aligns it; a displacement penalty independent of the distance makes the "
+           "arm move late and meet the object at a right angle.",
+}
+
+
+def add_parser(sub) -> None:
+    e = sub.add_parser("eval", help="the thesis's experiments 6.3-6.7: REPORT.md, CSV, JSON, plots",
+                       description=__doc__)
+    e.add_argument("--throws", type=int, default=32, help="episodes per configuration (>= 256 on a GPU)")
+    e.add_argument("--num-envs", type=int, default=None, help="parallel envs (default: --throws)")
+    e.add_argument("--device", default="cpu")
+    e.add_argument("--out", default="eval-out")
+    e.add_argument("--json", default=None, metavar="FILE", help="also write the results JSON here")
+    e.add_argument("--policies", default=None, metavar="DIR")
+    e.add_argument("--seed", type=int, default=1)
+    e.add_argument("--only", default=None, help="comma-separated sections to run, e.g. 6.3,6.7")
+
+
+def _find(folders: list[Path], name: str) -> Path | None:
+    return next((f / f"{name}.pt" for f in folders if (f / f"{name}.pt").is_file()), None)
+
+
+def _configs():
+    """(section, name, kind, needs, settings) for every configuration."""
+    c = []
+    for sec, hand in (("6.3", "skeleton"), ("6.4", "soft")):
+        c.append((sec, f"{hand} hand, trained proactive", "proactive", [f"proactive_{hand}"], {"hand": hand}))
+        c.append((sec, f"{hand} hand, heuristic proactive", "proactive", [], {"hand": hand, "heuristic": True}))
+    c.append(("6.6", "trained meta", "pipeline", ["reactive", "proactive_soft", "timing"], {"meta": "trained"}))
+    c.append(("6.6", "heuristic meta", "pipeline", ["reactive", "proactive_soft"], {"meta": "heuristic"}))
+    for name, file in (("forward 0.65, distance-scaled displacement (ours)", "reactive"),
+                       ("forward 0.5", "reactive_forward05"), ("constant displacement penalty", "reactive_constdisp")):
+        c.append(("6.7", name, "reactive", [file], {"file": file}))
+    return c
+
+
+def run_eval(a) -> int:
+    from .policies import shipped_dir
+
+    folders = [Path(a.policies)] if a.policies else []
+    folders.append(shipped_dir())
+    n = a.num_envs or a.throws
+    only = set(a.only.split(",")) if a.only else None
+    results, skipped = {}, {}
+    for sec, name, kind, needs, opt in _configs():
+        if only and sec not in only:
+            continue
+        key = f"{sec} {name}"
+        missing = [f"{f}.pt" for f in needs if _find(folders, f) is None]
+        if missing:
+            skipped[key] = f"needs {', '.join(missing)} (looked in {', '.join(str(f) for f in folders)})"
+            print(f"eval: skip {key}: {skipped[key]}")
+            continue
+        print(f"eval: {key} ({a.throws} throws)")
+        # the policies of one configuration come from one folder: the first that holds all of them
+        folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), folders[-1])
+        results[key] = _run_one(kind, opt, folder, a, n)
+    _write(a, results, skipped)
+    return 0
+
+
+def _policy(folder: Path, name: str, obs_dim: int, actions: int):
+    from .train.run import load_policy
+
+    return load_policy(str(folder / f"{name}.pt"), obs_dim, actions, name)
+
+
+def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
+    if kind == "proactive":
+        from .envs.proactive import ProactiveConfig, ProactiveEnv
+        from .evaluation import proactive_metrics
+        from .heuristics import RandomProactive
+
+        env = ProactiveEnv(n, a.device, ProactiveConfig(hand=opt["hand"], seed=a.seed))
+        brain = (RandomProactive(seed=a.seed) if opt.get("heuristic")
+                 else _policy(folder, f"proactive_{opt['hand']}", env.obs_dim, 17))
+        return proactive_metrics(env, brain, a.throws)
+    if kind == "reactive":
+        from .train.evaluate import evaluate
+
+        meta_file = folder / f"{opt['file']}.json"
+        env = json.loads(meta_file.read_text())["ppo"].get("env") if meta_file.is_file() else None
+        r = evaluate("reactive", str(folder / f"{opt['file']}.pt"), n, a.throws, a.device, seed=a.seed,
+                     env_overrides=env)
+        out = {s: {"episodes": v["episodes"], "success": v["success"]} for s, v in r["per_shape"].items()}
+        out["all"] = {"episodes": r["episodes"], "success": r["success"],
+                      "hit_angle_off_head_on_deg": r["hit_angle_off_head_on_deg"]["mean"]}
+        return out
+    # the whole pipeline (6.6)
+    from .catching import make_throws, run_catches
+    from .envs.proactive import ProactiveEnv
+    from .envs.reactive import ReactiveEnv
+    from .evaluation import summarize
+    from .model import HandBuilder
+    from .policies import load_brains
+
+    probe = HandBuilder("soft").finalize(1, "cpu")
+    brains = load_brains(folder, "soft", "trained", opt["meta"], ReactiveEnv.obs_size(), ProactiveEnv.obs_size(probe),
+                         a.seed)
+    run = run_catches(make_throws(a.throws, a.seed), *brains, hand="soft", device=a.device, record=1, seed=a.seed)
+    rows = [{"shape": r["shape"], "success": float(r["caught"]), "held_s": r["held_s"],
+             "first_contact_s": r["first_contact_s"] if r["first_contact_s"] is not None else float("nan"),
+             "slip_mm": float("nan"), "jerk": float("nan"), "tremble_per_s": float("nan"),
+             "penetration_mm": float("nan")} for r in run["results"]]
+    return summarize(rows)
+
+
+def _write(a, results: dict, skipped: dict) -> None:
+    out = Path(a.out)
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
+    try:
+        doc = {"configs": results, "skipped": skipped, "throws": a.throws, "seed": a.seed, "device": a.device}
+        (tmp / "results.json").write_text(json.dumps(doc, indent=1))
+        with open(tmp / "results.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["config", "shape", "episodes", *METRICS, "hit_angle_off_head_on_deg"])
+            for name, per in results.items():
+                for shape, v in per.items():
+                    w.writerow([name, shape, v.get("episodes"), *[v.get(m) for m in METRICS],
+                                v.get("hit_angle_off_head_on_deg")])
+        plots = _plots(tmp, results)
+        (tmp / "REPORT.md").write_text(_report(a, results, skipped, plots))
+        out.mkdir(exist_ok=True)
+        for p in tmp.iterdir():
+            os.replace(p, out / p.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if a.json:
+        Path(a.json).write_text(json.dumps({"configs": results, "skipped": skipped}, indent=1))
+    print(f"eval: wrote {out}/REPORT.md, results.csv, results.json")
+
+
+def _plots(folder: Path, results: dict) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [k for k in results if any(s in results[k] for s in SHAPES)]
+    if not names:
+        return []
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    width = 0.8 / len(names)
+    for i, name in enumerate(names):
+        vals = [results[name].get(s, {}).get("success") or 0.0 for s in SHAPES]
+        ax.bar([k + i * width for k in range(4)], vals, width, label=name)
+    ax.set_xticks([k + 0.4 - width / 2 for k in range(4)], SHAPES)
+    ax.set_ylabel("success")
+    ax.set_ylim(0, 1)
+    ax.legend(fontsize=7)
+    ax.set_title("success per shape (held at the end; palm hit for 6.7)")
+    fig.tight_layout()
+    fig.savefig(folder / "success.png", dpi=110)
+    plt.close(fig)
+    return ["success.png"]
+
+
+def _fmt(v, digits=3):
+    return "-" if v is None else (f"{v:.{digits}f}" if isinstance(v, float) else str(v))
+
+
+def _report(a, results: dict, skipped: dict, plots: list[str]) -> str:
+    lines = ["# warp-hand eval", "",
+             f"{a.throws} throws per configuration, seed {a.seed}, device {a.device}; the same throws for every "
+             "configuration of a section. Metrics: see `warp_hand/evaluation.py`.", ""]
+    for sec in ("6.3", "6.4", "6.5", "6.6", "6.7"):
+        lines += [f"## {sec}", "", f"Thesis: {THESIS[sec]}", ""]
+        if sec == "6.5":
+            have = [k for k in results if k.startswith(("6.3", "6.4")) and "trained" in k]
+            lines += ["Ours: the trained rows of 6.3 (skeleton) and 6.4 (soft) below." if len(have) == 2 else
+                      "Ours: needs both proactive_skeleton.pt and proactive_soft.pt.", ""]
+            continue
+        rows = {k: v for k, v in results.items() if k.startswith(sec)}
+        for k, why in skipped.items():
+            if k.startswith(sec):
+                lines.append(f"- skipped {k[len(sec) + 1:]}: {why}")
+        if rows:
+            cols = ["success", "held_s", "first_contact_s", "slip_mm", "jerk", "tremble_per_s", "penetration_mm"]
+            if sec == "6.7":
+                cols = ["success", "hit_angle_off_head_on_deg"]
+            lines += ["", "| configuration | shape | episodes | " + " | ".join(cols) + " |",
+                      "|---|---|---:|" + "---:|" * len(cols)]
+            for k, per in rows.items():
+                for shape, v in per.items():
+                    lines.append(f"| {k[len(sec) + 1:]} | {shape} | {v.get('episodes')} | "
+                                 + " | ".join(_fmt(v.get(c)) for c in cols) + " |")
+        lines.append("")
+    lines += ["Side-by-side videos are not made yet (use `warp-hand catch` per configuration)."]
+    if plots:
+        lines += ["", *[f"![{p}]({p})" for p in plots]]
+    return "\n".join(lines) + "\n"
+
+
+def main_eval(a, error) -> int:
+    if a.throws < 1:
+        error(f"--throws must be at least 1, not {a.throws}")
+    if a.num_envs is not None and a.num_envs < 1:
+        error(f"--num-envs must be at least 1, not {a.num_envs}")
+    if a.only:
+        bad = set(a.only.split(",")) - {"6.3", "6.4", "6.5", "6.6", "6.7"}
+        if bad:
+            error(f"--only: unknown section(s) {', '.join(sorted(bad))}; choose among 6.3, 6.4, 6.5, 6.6, 6.7")
+    out = Path(a.out)
+    if out.exists() and not out.is_dir():
+        error(f"--out {a.out!r} exists and is not a folder")
+    return run_eval(a)

@@ -1,0 +1,123 @@
+"""Metrics of the thesis's experiments (Chapter 6) for a proactive brain in its environment.
+
+Per episode (one per env and round, the same throws for every brain at a given seed):
+- success: an inside sensor touches the object at the episode's end (held_at_end);
+- held_s: time with an inside sensor active; first_contact_s: first decision with any sensor active;
+- slip_mm: how far the object moves in the palm frame between consecutive decisions while it is held;
+- jerk: mean |third difference| of the finger joint angles over decisions [rad/s^3];
+- tremble_per_s: sign changes of the finger joint rates per joint and second;
+- penetration_mm: deepest overlap of two finger bones of different fingers (capsules sampled at 5 points;
+  the simulation has no finger-finger collision, as in the thesis).
+Decisions are 40 ms apart (25 Hz), so jerk and trembling are measured at that rate.
+"""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from .rotations import quat_to_matrix
+from .scenarios import PALM_CENTRE
+
+SHAPES = ("sphere", "cube", "capsule", "prism")
+METRICS = ("success", "held_s", "first_contact_s", "slip_mm", "jerk", "tremble_per_s", "penetration_mm")
+
+
+def _chain_of_bone(spec) -> np.ndarray:
+    chain = np.full(spec.num_bones, -1)
+    for c, (start, n) in enumerate(zip(spec.chain_start, spec.chain_len)):
+        for link in range(start, start + n):
+            if spec.link_body[link] >= 0:
+                chain[spec.link_body[link]] = c
+    return chain
+
+
+def _penetration(P, R, spec, pairs) -> np.ndarray:
+    """Deepest capsule overlap [m] between the bone pairs, per env. P (env, bones, 3), R (env, bones, 3, 3)."""
+    s = np.linspace(0.0, 1.0, 5)
+    axis = R[..., :, 1]  # bone frames: the capsule segment runs along local +y
+    pts = P[:, :, None, :] + axis[:, :, None, :] * (s[None, None, :, None] * spec.body_length[None, :, None, None])
+    a, b = pairs[:, 0], pairs[:, 1]
+    d = np.linalg.norm(pts[:, a, :, None, :] - pts[:, b, None, :, :], axis=-1).min(axis=(-1, -2))
+    depth = spec.body_radius[a] + spec.body_radius[b] - d
+    return np.clip(depth, 0.0, None).max(axis=1)
+
+
+def proactive_metrics(env, policy, episodes: int) -> dict:
+    """Run `policy` (obs -> actions) in a ProactiveEnv for rounds of one episode per env until `episodes`;
+    returns {shape: {metric: mean}, "all": {...}} over the finished episodes."""
+    spec = env.model.spec
+    chain = _chain_of_bone(spec)
+    pairs = np.array([(i, j) for i in range(spec.num_bones) for j in range(i + 1, spec.num_bones)
+                      if chain[i] >= 0 and chain[j] >= 0 and chain[i] != chain[j]])
+    fingers = np.array([spec.link_coupled_to[k] < 0 for k in range(spec.num_links)])  # driven DOFs
+    dt = 1.0 / env.cfg.decision_hz
+    env.auto_reset = False
+    rows = []
+    n = env.num_envs
+    for _ in range(-(-episodes // n)):
+        obs = env.reset()["policy"]
+        shape = env.model.obj_shape.numpy().copy()
+        ended = np.zeros(n, bool)
+        ok = np.zeros(n, bool)
+        held_steps = np.zeros(n)
+        first = np.full(n, np.nan)
+        slip = np.zeros(n)
+        pen = np.zeros(n)
+        qs, qds = [], []
+        prev_local = None
+        prev_held = np.zeros(n, bool)
+        for k in range(env.max_episode_length + 1):
+            obs_td, _, done, _ = env.step(policy(obs))
+            obs = obs_td["policy"]
+            live = ~ended
+            s, dv = env.sim.state, env.sim.derived
+            counts = dv.touch_count.numpy()
+            inside = counts[:, :2].sum(1) > 0
+            anyt = counts.sum(1) > 0
+            first = np.where(live & anyt & np.isnan(first), (k + 1) * dt, first)
+            held_steps += live & inside
+            wpos, wrot = s.wrist_pos.numpy(), s.wrist_rot.numpy()
+            Rw = np.stack([quat_to_matrix(q) for q in wrot])
+            local = np.einsum("eji,ej->ei", Rw, s.obj_pos.numpy() - wpos) - PALM_CENTRE
+            if prev_local is not None:
+                both = live & inside & prev_held
+                slip += np.where(both, np.linalg.norm(local - prev_local, axis=1), 0.0)
+            prev_local, prev_held = local, inside
+            env.sim.kinematics(s)
+            P = dv.body_pos.numpy()
+            R = np.stack([[quat_to_matrix(q) for q in e] for e in dv.body_rot.numpy()])
+            pen = np.maximum(pen, np.where(live, _penetration(P, R, spec, pairs), 0.0))
+            qs.append(np.where(live[:, None], s.q.numpy()[:, fingers], np.nan))
+            qds.append(np.where(live[:, None], s.qd.numpy()[:, fingers], np.nan))
+            d = done.cpu().numpy() & live
+            ok |= d & env.last_flags["held_at_end"].cpu().numpy()
+            ended |= d
+            if ended.all():
+                break
+        q, qd = np.array(qs), np.array(qds)  # (steps, env, dofs), NaN after the episode's end
+        with np.errstate(invalid="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # envs whose episode is shorter than 4 decisions
+            jerk = (np.nanmean(np.abs(np.diff(q, n=3, axis=0)) / dt**3, axis=(0, 2)) if len(q) > 3
+                    else np.full(n, np.nan))
+            flips = (np.sign(qd[1:]) * np.sign(qd[:-1]) < 0).sum(0).sum(1)
+        steps = np.isfinite(q[:, :, 0]).sum(0)
+        tremble = flips / np.maximum(steps * dt, dt) / fingers.sum()
+        for e in range(n):
+            rows.append({"shape": SHAPES[shape[e]], "success": float(ok[e]), "held_s": held_steps[e] * dt,
+                         "first_contact_s": first[e], "slip_mm": slip[e] * 1e3, "jerk": jerk[e],
+                         "tremble_per_s": tremble[e], "penetration_mm": pen[e] * 1e3})
+    return summarize(rows)
+
+
+def summarize(rows: list[dict]) -> dict:
+    out = {}
+    for name in (*SHAPES, "all"):
+        sel = [r for r in rows if name == "all" or r["shape"] == name]
+        if not sel:
+            continue
+        out[name] = {"episodes": len(sel)}
+        for m in METRICS:
+            v = np.array([r[m] for r in sel], float)
+            out[name][m] = float(np.nanmean(v)) if np.isfinite(v).any() else None
+    return out
