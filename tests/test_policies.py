@@ -30,3 +30,5 @@ def test_shipped_policy_runs_in_its_environment(name):
     assert res["episodes"] == 64
     if learner == "reactive":  # TRAINING.md: 93.8% on 4096 throws; 64 throws leave room for chance
         assert res["success"] > 0.8, res
+    if name == "proactive_skeleton":  # TRAINING.md: 45.9% held on 512 throws; the random brain holds 0%
+        assert res["success"] > 0.25, res
