@@ -228,17 +228,12 @@ class HandSim:
             odd = self._record(self.substep, self._next, self.state)
             self._commands = (targets, even, odd)
         targets, even, odd = self._commands
-        for c in targets:
-            c()
-        s0, s1 = self.state, self._next
-        for k in range(self.substeps):
-            for c in (even if k % 2 == 0 else odd):
+
+        def run(commands):
+            for c in commands:
                 c()
-            s0, s1 = s1, s0
-            if self.observer is not None:
-                self.observer(s0)
-        if s0 is not self.state:
-            self.state.assign(s0)
+
+        self._policy_step(lambda: run(targets), lambda k, s0, s1: run(even if k % 2 == 0 else odd))
 
     def _targets(self) -> None:
         m = self.model
@@ -247,11 +242,14 @@ class HandSim:
                              self.control.q_target],
                      outputs=[self.derived.pd_target])
 
-    def _policy_step(self) -> None:
-        self._targets()
+    def _policy_step(self, targets=None, substep=None) -> None:
+        """Targets, then the substeps (alternating between the two state buffers), by direct launches or,
+        from _replay_step, by recorded ones."""
+        (targets or self._targets)()
+        substep = substep or (lambda k, a, b: self.substep(a, b))
         s0, s1 = self.state, self._next
-        for _ in range(self.substeps):
-            self.substep(s0, s1)
+        for k in range(self.substeps):
+            substep(k, s0, s1)
             s0, s1 = s1, s0
             if self.observer is not None:
                 self.observer(s0)
