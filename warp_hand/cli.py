@@ -45,48 +45,41 @@ def main(argv: list[str] | None = None) -> int:
 
         return bench_main(argv[1:])
     a = p.parse_args(argv)
+    # checks of the arguments alone come before the device check (which initialises Warp)
     if a.command == "throw":
         if not 0.0 < a.speed <= 20.0:
             p.error(f"--speed must be in (0, 20] m/s, not {a.speed}")
         if not 0.0 < a.duration <= 60.0:
             p.error(f"--duration must be in (0, 60] s, not {a.duration}")
-        err = _device_ok(a.device)
-        if err:
-            p.error(err)
-        from .throw_demo import main_throw
-
-        return main_throw(a)
-    if a.command == "catch":
-        err = _device_ok(a.device)
-        if err:
-            p.error(err)
-        from .catch_cmd import main_catch
-
-        return main_catch(a, p.error)
-    if a.command == "eval":
-        err = _device_ok(a.device)
-        if err:
-            p.error(err)
-        from .eval_cmd import main_eval
-
-        return main_eval(a, p.error)
-    if a.command == "train":
-        err = _device_ok(a.device)
-        if err:
-            p.error(err)
-        from warp_hand.train.cli import run as run_train
-
-        return run_train(a, p.error)
     if a.command == "inspect":
-        from .inspect_cmd import InspectError, check_args, run_inspect
+        from .inspect_cmd import InspectError, check_args
 
         try:
             check_args(a)
         except InspectError as exc:
             p.error(str(exc))
-        err = _device_ok(a.device)
-        if err:
-            p.error(err)
+    err = _device_ok(a.device)  # every command but bench (handled above) takes --device
+    if err:
+        p.error(err)
+    if a.command == "throw":
+        from .throw_demo import main_throw
+
+        return main_throw(a)
+    if a.command == "catch":
+        from .catch_cmd import main_catch
+
+        return main_catch(a, p.error)
+    if a.command == "eval":
+        from .eval_cmd import main_eval
+
+        return main_eval(a, p.error)
+    if a.command == "train":
+        from warp_hand.train.cli import run as run_train
+
+        return run_train(a, p.error)
+    if a.command == "inspect":
+        from .inspect_cmd import run_inspect
+
         return run_inspect(a)
     return 2
 
