@@ -2,20 +2,18 @@
 a glTF animation, the frames as .npz and summary.json (batch mode: catches.csv and videos of the first few).
 
 Everything is written into a temporary folder beside --out and moved into --out only when all of it is
-done, so a failed run leaves nothing half-written.
+done (warp_hand.output_dir), so a failed run leaves nothing half-written.
 """
 from __future__ import annotations
 
 import csv
 import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from .catching import SHAPES, ThrowError, make_throws, run_catches
+from .output_dir import check_out_dir, staged_output
 from .policies import PolicyError, load_brains
 
 
@@ -53,14 +51,9 @@ def check_args(a) -> None:
         raise CatchError(f"--throws must be at least 1, not {a.throws}")
     if a.videos < 0:
         raise CatchError(f"--videos must be at least 0, not {a.videos}")
-    out = Path(a.out)
-    if out.exists() and not out.is_dir():
-        raise CatchError(f"--out {a.out!r} exists and is not a folder")
-    parent = out.resolve().parent
-    while not parent.exists():
-        parent = parent.parent
-    if not os.access(parent if not out.exists() else out, os.W_OK):
-        raise CatchError(f"--out {a.out!r} is not writable")
+    why = check_out_dir(a.out)
+    if why:
+        raise CatchError(why)
 
 
 def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
@@ -71,14 +64,8 @@ def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
 
 
 def run_catch_cmd(a) -> int:
-    from .envs.proactive import ProactiveEnv
-    from .envs.reactive import ReactiveEnv
-    from .model import HandBuilder
-
     throws = make_throws(a.throws, a.seed, a.shape, a.throw_from, a.speed)
-    probe = HandBuilder(a.hand).finalize(1, "cpu")
-    brains = load_brains(a.policies, a.hand, a.proactive, a.meta, ReactiveEnv.obs_size(),
-                         ProactiveEnv.obs_size(probe), a.seed)
+    brains = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     batch = a.throws > 1
     videos = 0 if a.no_video else (min(a.videos, a.throws) if batch else 1)
     record = max(videos, 1)
@@ -99,16 +86,8 @@ def run_catch_cmd(a) -> int:
     if bar is not None:
         bar.close()
     out = Path(a.out)
-    parent = out.resolve().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
-    try:
+    with staged_output(a.out) as tmp:
         written = _write_outputs(tmp, a, run, throws, videos, batch)
-        out.mkdir(exist_ok=True)
-        for name in written:
-            os.replace(tmp / name, out / name)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
     res = run["results"]
     contact = res[0]["first_contact_s"]
     caught = sum(r["caught"] for r in res)
@@ -136,7 +115,7 @@ def _write_outputs(tmp: Path, a, run: dict, throws, videos: int, batch: bool) ->
     meta = {"hand": a.hand, "meta": a.meta, "proactive": a.proactive, "policies": a.policies or "shipped",
             "seed": a.seed, "device": a.device, "fps": a.fps, "sim_s": run["sim_s"], "wall_s": run["wall_s"],
             "real_time_factor": run["real_time_factor"], "num_envs": len(throws)}
-    rec = len(frames["t"]) and frames["q"].shape[1]
+    rec = frames["q"].shape[1]  # recorded envs
     np.savez_compressed(tmp / "frames.npz", joint_names=np.array(spec.link_names), **frames)
     written.append("frames.npz")
     if batch:

@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 from .evaluation import METRICS, SHAPES
+from .output_dir import check_out_dir, staged_output
 
 THESIS = {
     "6.3": "Trained proactive brain against the heuristic (random) one on the skeleton hand: the trained brain "
@@ -117,15 +115,10 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
         return out
     # the whole pipeline (6.6)
     from .catching import make_throws, run_catches
-    from .envs.proactive import ProactiveEnv
-    from .envs.reactive import ReactiveEnv
     from .evaluation import summarize
-    from .model import HandBuilder
     from .policies import load_brains
 
-    probe = HandBuilder("soft").finalize(1, "cpu")
-    brains = load_brains(folder, "soft", "trained", opt["meta"], ReactiveEnv.obs_size(), ProactiveEnv.obs_size(probe),
-                         a.seed)
+    brains = load_brains(folder, "soft", "trained", opt["meta"], a.seed)
     run = run_catches(make_throws(a.throws, a.seed), *brains, hand="soft", device=a.device, record=1, seed=a.seed)
     rows = [{"shape": r["shape"], "success": float(r["caught"]), "held_s": r["held_s"],
              "first_contact_s": r["first_contact_s"] if r["first_contact_s"] is not None else float("nan"),
@@ -136,10 +129,7 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
 
 def _write(a, results: dict, skipped: dict) -> None:
     out = Path(a.out)
-    parent = out.resolve().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
-    try:
+    with staged_output(a.out) as tmp:
         doc = {"configs": results, "skipped": skipped, "throws": a.throws, "seed": a.seed, "device": a.device}
         (tmp / "results.json").write_text(json.dumps(doc, indent=1))
         with open(tmp / "results.csv", "w", newline="") as f:
@@ -151,11 +141,6 @@ def _write(a, results: dict, skipped: dict) -> None:
                                 v.get("hit_angle_off_head_on_deg")])
         plots = _plots(tmp, results)
         (tmp / "REPORT.md").write_text(_report(a, results, skipped, plots))
-        out.mkdir(exist_ok=True)
-        for p in tmp.iterdir():
-            os.replace(p, out / p.name)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
     if a.json:
         Path(a.json).write_text(json.dumps({"configs": results, "skipped": skipped}, indent=1))
     print(f"eval: wrote {out}/REPORT.md, results.csv, results.json")
@@ -231,7 +216,7 @@ def main_eval(a, error) -> int:
         bad = set(a.only.split(",")) - {"6.3", "6.4", "6.5", "6.6", "6.7"}
         if bad:
             error(f"--only: unknown section(s) {', '.join(sorted(bad))}; choose among 6.3, 6.4, 6.5, 6.6, 6.7")
-    out = Path(a.out)
-    if out.exists() and not out.is_dir():
-        error(f"--out {a.out!r} exists and is not a folder")
+    why = check_out_dir(a.out)
+    if why:
+        error(why)
     return run_eval(a)
