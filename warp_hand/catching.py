@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-import warp as wp
 
 from .envs.timing import TimingConfig, TimingEnv
 
@@ -37,8 +36,7 @@ class ThrowError(ValueError):
     pass
 
 
-def make_throws(n: int, seed: int, shape: str | None = None, start=None, speed: float = 2.0,
-                cfg: TimingConfig | None = None) -> list[Throw]:
+def make_throws(n: int, seed: int, shape: str | None = None, start=None, speed: float = 2.0) -> list[Throw]:
     """n throws like the reactive learner's (2-3 m from the head, catchable targets), seeded; shape, start
     and speed override the drawn ones. Raises ThrowError for a throw that cannot reach the hand."""
     from .envs.reactive import ReactiveConfig, ReactiveEnv
@@ -145,15 +143,13 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
             actions = meta(obs)
         rec.begin_tick(env.reactive_env.q.cpu().numpy().copy())
         was_re, was_pro = env.re_on.cpu().numpy().copy(), env.pro_on.cpu().numpy().copy()
-        obs_td, _, done, extras = env.step(actions)
+        obs_td, _, done, _ = env.step(actions)
         obs = obs_td["policy"]
         re_on, pro_on = env.re_on.cpu().numpy(), env.pro_on.cpu().numpy()
         re_start[(re_on & ~was_re) & (re_start < 0)] = rec.ms
         pro_start[(pro_on & ~was_pro) & (pro_start < 0)] = rec.ms
         d = done.cpu().numpy() & ~ended
-        held = (wp.to_torch(env.sim.derived.touch_count)[:, :2].sum(1) > 0).cpu().numpy()
-        pro_end = pro_on & (env.pro_time.cpu().numpy() >= env.cfg.hold_s - 1e-9)
-        caught[d] = (held & pro_end)[d]
+        caught[d] = env.last_flags["held_at_end"].cpu().numpy()[d]
         end_ms[d] = rec.ms
         ended |= d
         rec.active = ~ended

@@ -31,9 +31,15 @@ def policy_file(folder: str | Path | None, name: str) -> Path:
     return path
 
 
-def load_brains(folder, hand: str, proactive: str, meta: str, reactive_obs: int, proactive_obs: int, seed: int = 0):
+def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
+    from .envs.proactive import ProactiveEnv
+    from .envs.reactive import ReactiveEnv
+    from .model import HandBuilder
     from .train.run import CheckpointError, load_policy
+
+    reactive_obs = ReactiveEnv.obs_size()
+    proactive_obs = ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu"))
 
     try:
         reactive = load_policy(str(policy_file(folder, "reactive")), reactive_obs, 7, "reactive")
