@@ -7,18 +7,15 @@ import numpy as np
 import trimesh
 
 from .arm import ArmSpec
-from .model import host_fk
-from .rotations import quat_mul, quat_to_matrix
+from .model import host_fk_world
+from .rotations import quat_to_matrix
 from .viewer import HandScene, _polydata, _pv
 
 
 def bone_world(spec, q, wrist_pos, wrist_rot):
     """Bone positions (bones, 3) and rotation matrices (bones, 3, 3) in the world for one frame."""
-    bp, bq = host_fk(spec, q)
-    Rw = quat_to_matrix(wrist_rot)
-    P = wrist_pos + bp @ Rw.T
-    R = np.stack([quat_to_matrix(quat_mul(wrist_rot, b)) for b in bq])
-    return P, R
+    P, Q = host_fk_world(spec, q, wrist_pos, wrist_rot)
+    return P, np.stack([quat_to_matrix(b) for b in Q])
 
 
 class ArmActors:

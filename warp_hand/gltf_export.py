@@ -17,7 +17,7 @@ import trimesh
 
 from .arm import ArmSpec
 from .asset_files import asset_path
-from .model import HandSpec, host_fk
+from .model import HandSpec, host_fk_world
 from .rotations import quat_mul, quat_to_matrix
 
 ARM_JOINTS = ("shoulder", "elbow", "wrist", "hand")
@@ -25,10 +25,6 @@ ARM_JOINTS = ("shoulder", "elbow", "wrist", "hand")
 
 def _conj(q):
     return np.array([-q[0], -q[1], -q[2], q[3]])
-
-
-def _compose(p, q, lp, lq):
-    return p + quat_to_matrix(q) @ lp, quat_mul(q, lq)
 
 
 def _local(pp, pq, cp, cq):
@@ -53,13 +49,8 @@ class Skeleton:
     def world(self, arm_q: np.ndarray, wrist_pos: np.ndarray, wrist_rot: np.ndarray, q: np.ndarray):
         """World positions (joints, 3) and quaternions (joints, 4) for one frame."""
         jp, jq = self.arm.joint_frames(arm_q)
-        bp, bq = host_fk(self.spec, q)
-        P, Q = [*jp, wrist_pos], [*jq, wrist_rot]
-        for b in range(self.spec.num_bones):
-            p, r = _compose(wrist_pos, wrist_rot, bp[b], bq[b])
-            P.append(p)
-            Q.append(r)
-        return np.array(P), np.array(Q)
+        bp, bq = host_fk_world(self.spec, q, wrist_pos, wrist_rot)
+        return np.concatenate([jp, [wrist_pos], bp]), np.concatenate([jq, [wrist_rot], bq])
 
     def local(self, P: np.ndarray, Q: np.ndarray):
         lp, lq = np.empty_like(P), np.empty_like(Q)

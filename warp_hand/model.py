@@ -405,3 +405,11 @@ def host_fk(spec: HandSpec, q: np.ndarray | None = None) -> tuple[np.ndarray, np
             if b >= 0:
                 pos[b], rot[b] = p, R
     return pos, rot
+
+
+def host_fk_world(spec: HandSpec, q: np.ndarray, wrist_pos: np.ndarray, wrist_rot: np.ndarray):
+    """host_fk composed with a wrist pose: bone positions (bones, 3) [m] and quaternions (bones, 4) in the world."""
+    from .rotations import quat_mul, quat_to_matrix
+
+    bp, bq = host_fk(spec, q)
+    return wrist_pos + bp @ quat_to_matrix(wrist_rot).T, np.stack([quat_mul(wrist_rot, b) for b in bq])
