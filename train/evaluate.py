@@ -4,7 +4,10 @@ Success is the learner's episode flag: palm_hit (reactive), held_at_end (proacti
 file is the TorchScript policy.pt that training exports (the mean action, no exploration noise)."""
 from __future__ import annotations
 
+import numpy as np
 import torch
+
+from warp_hand.evaluation import play_rounds
 
 from .curriculum import ShapeCurriculum
 from .run import load_policy, make_env
@@ -33,38 +36,29 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
                    env_overrides)
     act = load_policy(policy_path, env.obs_dim, env.num_actions, learner)
     flag = SUCCESS[learner]
-    count = torch.zeros(4, dtype=torch.long)
-    wins = torch.zeros(4, dtype=torch.long)
+    count = np.zeros(4, dtype=int)
+    wins = np.zeros(4, dtype=int)
     angles = []
-    env.auto_reset = False  # every env plays exactly one episode per round: no bias toward short episodes
-    for _ in range(-(-episodes // num_envs)):
-        obs = env.reset()["policy"]
-        shapes = _shapes(env, learner).cpu()
-        ended = torch.zeros(num_envs, dtype=torch.bool)
-        ok = torch.zeros(num_envs, dtype=torch.bool)
-        angle = torch.full((num_envs,), float("nan"))
-        for _ in range(max_steps):
-            obs_td, _, _, _ = env.step(act(obs))
-            obs = obs_td["policy"]
-            new = env.last_done.cpu() & ~ended
-            hit = new & env.last_flags[flag].cpu()
+    for steps in play_rounds(env, act, episodes, max_steps):
+        ok = np.zeros(num_envs, bool)
+        angle = np.full(num_envs, np.nan)
+        for _, new in steps:
+            hit = new & env.last_flags[flag].cpu().numpy()
             ok |= hit
             if learner == "reactive":  # off head-on at the palm hit [deg] (Section 6.7)
-                angle = torch.where(hit, 180.0 - env.last_angle.cpu(), angle)
-            ended |= new
-            if bool(ended.all()):
-                break
+                angle = np.where(hit, 180.0 - env.last_angle.cpu().numpy(), angle)
+        shapes = _shapes(env, learner).cpu().numpy()  # the round's throws (no auto-reset within a round)
         angles.append(angle[ok])
-        count += torch.bincount(shapes, minlength=4)
-        wins += torch.bincount(shapes[ok], minlength=4)
+        count += np.bincount(shapes, minlength=4)
+        wins += np.bincount(shapes[ok], minlength=4)
     per = {SHAPES[k]: {"episodes": int(count[k]), "success": float(wins[k]) / max(int(count[k]), 1)}
            for k in range(4) if count[k] > 0}
     res = {"learner": learner, "policy": policy_path, "episodes": int(count.sum()),
            "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
     if learner == "reactive":
-        a = torch.cat(angles)
+        a = np.concatenate(angles)
         res["hit_angle_off_head_on_deg"] = {"mean": float(a.mean()) if len(a) else None,
-                                            "median": float(a.median()) if len(a) else None}
+                                            "median": float(np.sort(a)[(len(a) - 1) // 2]) if len(a) else None}
     return res
 
 

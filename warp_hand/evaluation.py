@@ -43,6 +43,28 @@ def _penetration(P, R, spec, pairs) -> np.ndarray:
     return np.clip(depth, 0.0, None).max(axis=1)
 
 
+def play_rounds(env, act, episodes: int, max_steps: int = 100_000):
+    """Rounds of one episode per env until at least `episodes`: the env does not reset finished envs, so no
+    round favours short episodes. Yields one generator per round, which resets the env and then yields, after
+    each step, (live, new): numpy masks of the envs still in their episode before the step, and of those whose
+    episode ended in it. Consume each round before the next (they share the env)."""
+    env.auto_reset = False
+    for _ in range(-(-episodes // env.num_envs)):
+        yield _round(env, act, max_steps)
+
+
+def _round(env, act, max_steps: int):
+    obs = env.reset()["policy"]
+    ended = np.zeros(env.num_envs, bool)
+    for _ in range(max_steps):
+        obs = env.step(act(obs))[0]["policy"]
+        new = env.last_done.cpu().numpy() & ~ended
+        yield ~ended, new
+        ended |= new
+        if ended.all():
+            return
+
+
 def proactive_metrics(env, policy, episodes: int) -> dict:
     """Run `policy` (obs -> actions) in a ProactiveEnv for rounds of one episode per env until `episodes`;
     returns {shape: {metric: mean}, "all": {...}} over the finished episodes."""
@@ -52,13 +74,9 @@ def proactive_metrics(env, policy, episodes: int) -> dict:
                       if chain[i] >= 0 and chain[j] >= 0 and chain[i] != chain[j]])
     fingers = np.array([spec.link_coupled_to[k] < 0 for k in range(spec.num_links)])  # driven DOFs
     dt = 1.0 / env.cfg.decision_hz
-    env.auto_reset = False
     rows = []
     n = env.num_envs
-    for _ in range(-(-episodes // n)):
-        obs = env.reset()["policy"]
-        shape = env.model.obj_shape.numpy().copy()
-        ended = np.zeros(n, bool)
+    for steps in play_rounds(env, policy, episodes, max_steps=env.max_episode_length + 1):
         ok = np.zeros(n, bool)
         held_steps = np.zeros(n)
         first = np.full(n, np.nan)
@@ -67,10 +85,7 @@ def proactive_metrics(env, policy, episodes: int) -> dict:
         qs, qds = [], []
         prev_local = None
         prev_held = np.zeros(n, bool)
-        for k in range(env.max_episode_length + 1):
-            obs_td, _, done, _ = env.step(policy(obs))
-            obs = obs_td["policy"]
-            live = ~ended
+        for k, (live, d) in enumerate(steps):
             s, dv = env.sim.state, env.sim.derived
             counts = dv.touch_count.numpy()
             inside = counts[:, :2].sum(1) > 0
@@ -90,11 +105,8 @@ def proactive_metrics(env, policy, episodes: int) -> dict:
             pen = np.maximum(pen, np.where(live, _penetration(P, R, spec, pairs), 0.0))
             qs.append(np.where(live[:, None], s.q.numpy()[:, fingers], np.nan))
             qds.append(np.where(live[:, None], s.qd.numpy()[:, fingers], np.nan))
-            d = done.cpu().numpy() & live
             ok |= d & env.last_flags["held_at_end"].cpu().numpy()
-            ended |= d
-            if ended.all():
-                break
+        shape = env.model.obj_shape.numpy()  # the round's throws (no auto-reset within a round)
         q, qd = np.array(qs), np.array(qds)  # (steps, env, dofs), NaN after the episode's end
         with np.errstate(invalid="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # envs whose episode is shorter than 4 decisions
