@@ -176,6 +176,7 @@ def proactive_sample(
     speed_hi: float,
     rot_z: float,
     rot_x: float,
+    approach: float,
     gravity: wp.vec3,
     # out: reset buffers and the env's object
     mask_out: wp.array(dtype=int),
@@ -192,8 +193,9 @@ def proactive_sample(
 ):
     """For each done env: a new shape from the allowed list, the hand turned about its z axis by
     U(-rot_z, rot_z) and its x axis by U(-rot_x, rot_x) from the catching pose (fingers up, palm
-    facing +z), the object dist_lo..dist_hi in front of the palm on the unrotated palm normal, thrown
-    at speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre."""
+    facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal (approach 0)
+    or on a direction drawn uniformly from the cone of half-angle `approach` [rad] about it, thrown at
+    speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre."""
     e = wp.tid()
     mask_out[e] = done[e]
     if done[e] == 0:
@@ -213,7 +215,13 @@ def proactive_sample(
     wrist_rot_out[e] = q
     d = dist_lo + (dist_hi - dist_lo) * wp.randf(state)
     speed = speed_lo + (speed_hi - speed_lo) * wp.randf(state)
-    start = palm + wp.vec3(0.0, 0.0, d)
+    direction = wp.vec3(0.0, 0.0, 1.0)
+    if approach > 0.0:  # (drawn only then, so that approach 0 keeps the thesis setting's random stream)
+        cos_t = 1.0 - (1.0 - wp.cos(approach)) * wp.randf(state)  # uniform over the cone's solid angle
+        sin_t = wp.sqrt(wp.max(1.0 - cos_t * cos_t, 0.0))
+        phi = 6.2831853 * wp.randf(state)
+        direction = wp.vec3(sin_t * wp.cos(phi), sin_t * wp.sin(phi), cos_t)
+    start = palm + direction * d
     t = d / speed
     obj_pos_out[e] = start
     obj_vel_out[e] = (palm - start) / t - gravity * (0.5 * t)

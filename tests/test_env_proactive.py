@@ -145,3 +145,28 @@ def test_a_nan_env_is_detected_reset_and_kept_out_of_the_batch():
     assert extras["log"]["/episode/nonfinite_resets"] == 1.0
     assert torch.isfinite(obs["policy"]).all()  # env 2 was reset to a fresh episode
     assert np.isfinite(env.sim.state.q.numpy()).all() and np.isfinite(env.sim.state.soft_pos.numpy()).all()
+
+
+def test_approach_cone_throws_fly_to_the_palm_from_inside_the_cone():
+    """approach_deg > 0: start directions fill the cone about the unrotated palm normal (+z) and no more, and
+    each ballistic path reaches the palm centre at t = distance / speed (analytic, no simulation)."""
+    from warp_hand.scenarios import PALM_CENTRE
+
+    n, cone = 512, 50.0
+    env = make(n=n, hand="skeleton", approach_deg=cone, speed=(4.0, 6.0))
+    c = env.cfg
+    palm = np.asarray(c.base_pos) + np.asarray(PALM_CENTRE)
+    start, vel = env._obj[0].numpy().astype(float), env._obj[2].numpy().astype(float)
+    rel = start - palm
+    d = np.linalg.norm(rel, axis=1)
+    angle = np.degrees(np.arccos(rel[:, 2] / d))
+    assert angle.max() <= cone + 1e-3 and angle.max() > cone - 5.0  # fills the cone, up to its rim
+    assert np.percentile(angle, 50) > 25.0  # uniform over the solid angle: the median is ~36 degrees at 50
+    assert np.all((d > c.distance[0] - 1e-5) & (d < c.distance[1] + 1e-5))
+    g = np.array([0.0, -9.81, 0.0])
+    # t = d / speed with speed in [4, 6]: the path is at the palm centre at one such t
+    ts = np.linspace(d / 6.0, d / 4.0, 400).T  # (n, 400)
+    pos = start[:, None] + vel[:, None] * ts[..., None] + 0.5 * g * ts[..., None] ** 2
+    assert np.linalg.norm(pos - palm, axis=2).min(axis=1).max() < 2e-3
+    default = make(n=n, hand="skeleton")._obj[0].numpy() - palm  # approach 0: on the normal
+    assert np.abs(default[:, :2]).max() < 1e-5

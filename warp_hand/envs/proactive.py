@@ -52,6 +52,10 @@ class ProactiveConfig:
     object starts only 16-24 cm away, like the last 0.1 s of a 2-3 m throw after the hand has met it)."""
     rot_z_deg: float = 20.0
     rot_x_deg: float = 40.0
+    approach_deg: float = 0.0
+    """0: the object flies along the palm normal (the thesis: "facing the palm"); > 0: from a direction drawn
+    uniformly from the cone of this half-angle about the normal (our addition, to train for the directions
+    the reactive brain leaves in the whole pipeline)."""
     action_strength_deg: float = 60.0
     """Table 5.1: clamped actions times 60 (degrees per decision)."""
     max_distance: float = 0.24
@@ -213,7 +217,7 @@ class ProactiveEnv(BatchedVecEnv):
                   inputs=[c.seed, self._episode, self._done, self._allowed, len(c.shapes), self._shape_size,
                           self._shape_mass, self._shape_inertia, wp.vec3(*c.base_pos), wp.vec3(*PALM_CENTRE),
                           c.distance[0], c.distance[1], c.speed[0], c.speed[1], math.radians(c.rot_z_deg),
-                          math.radians(c.rot_x_deg), m.gravity],
+                          math.radians(c.rot_x_deg), math.radians(c.approach_deg), m.gravity],
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)

@@ -72,6 +72,13 @@ class ReactiveConfig:
     """r_disp scaled by (1 - dist / maxDist) as Eq. 5.1; False: a constant penalty (the ablation of Section 6.7)."""
     palm_hit_reward: float = 10.0
     """Terminal reward of a palm hit (thesis: 1; see the module docstring for why we pay more)."""
+    hit_forward_bonus: float = 0.0
+    """Our addition for the catching pipeline: a palm hit pays palm_hit_reward + hit_forward_bonus * r_forward
+    of the hit (r_forward: 1 head-on, 0.18 side-on at 90 degrees, less from behind). With 0 (the thesis's flat
+    hit reward) the shipped brain meets the object 53 degrees off head-on at the median in the pipeline, and
+    25% of the objects come from the side or behind the palm, where no finger motion catches them. Paying
+    palm_hit_reward * r_forward alone (no flat part) made hits rarer than dodging: 37% hits, though at 23
+    degrees (TRAINING.md)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -149,8 +156,8 @@ class ReactiveEnv(BatchedVecEnv):
         palm, normal = self._palm()
         terms = self._rewards(moved, palm, normal)
         w = c.weights
-        reward = (w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + c.palm_hit_reward * terms[:, 3]
-                  + terms[:, 4])
+        hit_value = c.palm_hit_reward + c.hit_forward_bonus * terms[:, 2]
+        reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
 

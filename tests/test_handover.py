@@ -1,0 +1,60 @@
+"""The hand-over measurement (warp_hand/handover.py) against a throw worked out by hand: a still arm, so the
+palm is where the arm's host forward kinematics puts it, and the object flies the analytic ballistic path."""
+import numpy as np
+import torch
+
+from warp_hand.arm import ArmSpec
+from warp_hand.envs.timing import TimingConfig, TimingEnv
+from warp_hand.handover import measure, summarize
+from warp_hand.heuristics import MetaHeuristic
+from warp_hand.rotations import quat_to_matrix
+from warp_hand.scenarios import PALM_CENTRE
+
+
+def still(k):
+    return lambda obs: torch.zeros(obs.shape[0], k)
+
+
+def test_handover_state_of_a_known_throw():
+    env = TimingEnv(1, still(7), still(17), "cpu", TimingConfig(hand="skeleton", seed=3))
+    q = np.radians(env.reactive_env.cfg.start_pose_deg)
+    wpos, wquat = ArmSpec.load().fk(q)
+    R = quat_to_matrix(wquat)
+    palm = wpos + R @ np.asarray(PALM_CENTRE)
+    normal = R[:, 2]
+    # thrown from 2 m ahead to a point 20 cm off the palm along its normal: it passes the palm, never touches it
+    start = palm + np.array([0.3, 0.4, 2.0])
+    target = palm + 0.2 * normal
+    speed = 2.0
+    env.set_throws(torch.tensor([0]), torch.tensor(start[None], dtype=torch.float32),
+                   torch.tensor(target[None], dtype=torch.float32), speed)
+    v0 = env.reactive_env.obj_vel[0].numpy().astype(float)
+    m = measure(env, MetaHeuristic(0.24))
+    g = np.array([0.0, -9.81, 0.0])
+    tick = 17e-3
+    dt = 1e-3
+
+    def path(t):  # the 1 kHz semi-implicit Euler steps of a free flight (v += g dt, then x += v dt), in closed
+        n = round(t / dt)  # form; test_contact.py checks them against the exact parabola
+        return start + v0 * t + g * dt * dt * n * (n + 1) / 2
+
+    # the meta brain sees the state after each tick and starts the proactive brain on the first one within
+    # 24 cm, whose first decision sees that state: the measured one
+    k = next(k for k in range(200) if np.linalg.norm(path(k * tick) - palm) <= 0.24)
+    t = k * tick
+    rel, vel = path(t) - palm, v0 + g * t
+    assert abs(m["dist_m"][0] - np.linalg.norm(rel)) < 2e-4
+    assert abs(m["rel_speed_m_s"][0] - np.linalg.norm(vel)) < 1e-2
+    approach = np.degrees(np.arccos(np.dot(-vel, normal) / np.linalg.norm(vel)))
+    assert abs(m["approach_deg"][0] - approach) < 0.5
+    assert m["in_front"][0] == (np.dot(rel, normal) > 0)
+    assert not m["held"][0]  # still fingers, the object flies past
+    s = summarize(m)
+    assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5
+
+
+def test_envs_whose_proactive_brain_never_starts_are_left_out():
+    env = TimingEnv(2, still(7), still(17), "cpu", TimingConfig(hand="skeleton", seed=3))
+    m = measure(env, lambda obs: -torch.ones(obs.shape[0], 2))  # never starts either brain
+    assert np.isnan(m["dist_m"]).all() and not m["held"].any()
+    assert summarize(m)["proactive_started"] == 0

@@ -1,0 +1,106 @@
+"""The hand-over from the reactive to the proactive brain in the whole pipeline: where the object is, how
+fast and from which direction it comes when the proactive brain starts.
+
+The proactive brain is trained on objects thrown from 16-24 cm at the palm; in the pipeline it gets what the
+reactive brain and the meta brain leave it. This measures that, per env, at the end of the tick in which the
+proactive brain started, as its first decision saw it (the end of the tick before):
+- dist_m: object-palm centre distance;
+- rel_speed_m_s: object velocity minus the palm's (the palm's over the last 17 ms tick);
+- approach_deg: angle between the object's velocity relative to the palm and the direction into the palm
+  (minus the palm normal): 0 head-on, 90 along the palm plane, > 90 from behind the hand;
+- in_front: the object is on the palm side of the hand (palm-frame z > 0);
+- held: the env's held_at_end at the end of the proactive phase.
+
+    python -m warp_hand.handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import torch
+
+from .envs.timing import TimingConfig, TimingEnv
+
+FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "in_front", "held")
+
+
+def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
+    """Runs one episode per env (no auto-reset) with the meta brain `meta` (obs -> 2 actions) and returns the
+    fields above, (env,) each; NaN (False for the flags) where the proactive brain never started."""
+    n, re = env.num_envs, env.reactive_env
+    env.auto_reset = False
+    out = {k: np.full(n, np.nan) for k in FIELDS[:3]}
+    out["in_front"] = np.zeros(n, bool)
+    out["held"] = np.zeros(n, bool)
+    started = torch.zeros(n, dtype=torch.bool, device=env.device)
+    ended = torch.zeros(n, dtype=torch.bool, device=env.device)
+    obs = env.get_observations()["policy"]
+    env._sync_object_to_reactive()
+    palm_before, _ = re._palm()
+    for _ in range(env.max_episode_length):
+        # the state the meta brain and a starting proactive brain see: the end of the last tick
+        env._sync_object_to_reactive()
+        palm, _ = re._palm()
+        rel = re.obj_pos - palm
+        vrel = re.obj_vel - (palm - palm_before) / env.tick
+        local = (rel[:, None] @ re._wrist_R)[:, 0]
+        vlocal = (vrel[:, None] @ re._wrist_R)[:, 0]
+        palm_before = palm
+        obs, _, done, _ = env.step(meta(obs))
+        obs = obs["policy"]
+        new = (env.pro_on & ~started).cpu().numpy()
+        if new.any():
+            into = -vlocal[:, 2] / vlocal.norm(dim=1).clamp(min=1e-9)
+            out["dist_m"][new] = rel.norm(dim=1).cpu().numpy()[new]
+            out["rel_speed_m_s"][new] = vrel.norm(dim=1).cpu().numpy()[new]
+            out["approach_deg"][new] = torch.rad2deg(torch.acos(into.clamp(-1, 1))).cpu().numpy()[new]
+            out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
+        started |= env.pro_on
+        finished = done.bool() & ~ended
+        out["held"][finished.cpu().numpy()] = env.last_flags["held_at_end"][finished].cpu().numpy()
+        ended |= done.bool()
+        if bool(ended.all()):
+            break
+    return out
+
+
+def summarize(m: dict[str, np.ndarray]) -> dict:
+    """Percentiles (10, 25, 50, 75, 90) of the measured fields over the envs whose proactive brain started,
+    the shares in front, within 45 and 60 degrees, and the held share."""
+    ok = ~np.isnan(m["dist_m"])
+    s = {"envs": int(len(ok)), "proactive_started": int(ok.sum()), "held": float(m["held"].mean())}
+    for k in FIELDS[:3]:
+        if ok.any():
+            s[k] = [round(float(v), 3) for v in np.percentile(m[k][ok], [10, 25, 50, 75, 90])]
+    if ok.any():
+        s["in_front"] = float(m["in_front"][ok].mean())
+        s["within_45_deg"] = float((m["approach_deg"][ok] < 45).mean())
+        s["within_60_deg"] = float((m["approach_deg"][ok] < 60).mean())
+    return s
+
+
+def main(argv=None) -> int:
+    from .policies import load_brains
+
+    p = argparse.ArgumentParser(prog="python -m warp_hand.handover", description=__doc__.split("\n\n")[0])
+    p.add_argument("--throws", type=int, default=256)
+    p.add_argument("--hand", choices=("soft", "skeleton"), default="skeleton")
+    p.add_argument("--policies", default=None, help="folder of reactive.pt and proactive_<hand>.pt (default: shipped)")
+    p.add_argument("--meta", choices=("heuristic", "trained"), default="heuristic")
+    p.add_argument("--proactive", choices=("heuristic", "trained"), default="trained")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--seed", type=int, default=5)
+    a = p.parse_args(argv)
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING
+    reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
+    env = TimingEnv(a.throws, reactive, proactive, a.device, TimingConfig(hand=a.hand, seed=a.seed))
+    print(json.dumps(summarize(measure(env, meta))))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
