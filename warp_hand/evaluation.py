@@ -6,7 +6,7 @@ Per episode (one per env and round, the same throws for every brain at a given s
 - slip_mm: how far the object moves in the palm frame between consecutive decisions while it is held;
 - jerk: mean |third difference| of the finger joint angles over decisions [rad/s^3];
 - tremble_per_s: sign changes of the finger joint rates per joint and second;
-- penetration_mm: deepest overlap of two finger bones of different fingers (capsules sampled at 5 points;
+- penetration_mm: deepest overlap of two finger bones of different fingers (exact capsule-capsule distance;
   the simulation has no finger-finger collision, as in the thesis).
 Decisions are 40 ms apart (25 Hz), so jerk and trembling are measured at that rate.
 """
@@ -32,15 +32,47 @@ def _chain_of_bone(spec) -> np.ndarray:
     return chain
 
 
+def _segment_distance(p1, d1, p2, d2) -> np.ndarray:
+    """Closest distance between segments p1 + s d1 and p2 + t d2, s, t in [0, 1] (arrays (..., 3));
+    Ericson, Real-Time Collision Detection, 5.1.9."""
+    r = p1 - p2
+    a, e = (d1 * d1).sum(-1), (d2 * d2).sum(-1)
+    b, c, f = (d1 * d2).sum(-1), (d1 * r).sum(-1), (d2 * r).sum(-1)
+    den = a * e - b * b
+    s = np.where(den > 1e-12, np.clip((b * f - c * e) / np.where(den > 1e-12, den, 1.0), 0.0, 1.0), 0.0)
+    t = (b * s + f) / np.maximum(e, 1e-12)
+    a_ = np.maximum(a, 1e-12)
+    s = np.where(t < 0, np.clip(-c / a_, 0.0, 1.0), np.where(t > 1, np.clip((b - c) / a_, 0.0, 1.0), s))
+    t = np.clip(t, 0.0, 1.0)
+    return np.linalg.norm(p1 + d1 * s[..., None] - p2 - d2 * t[..., None], axis=-1)
+
+
 def _penetration(P, R, spec, pairs) -> np.ndarray:
     """Deepest capsule overlap [m] between the bone pairs, per env. P (env, bones, 3), R (env, bones, 3, 3)."""
-    s = np.linspace(0.0, 1.0, 5)
-    axis = R[..., :, 1]  # bone frames: the capsule segment runs along local +y
-    pts = P[:, :, None, :] + axis[:, :, None, :] * (s[None, None, :, None] * spec.body_length[None, :, None, None])
+    seg = R[..., :, 1] * spec.body_length[None, :, None]  # bone frames: the capsule segment runs along local +y
     a, b = pairs[:, 0], pairs[:, 1]
-    d = np.linalg.norm(pts[:, a, :, None, :] - pts[:, b, None, :, :], axis=-1).min(axis=(-1, -2))
+    d = _segment_distance(P[:, a], seg[:, a], P[:, b], seg[:, b])
     depth = spec.body_radius[a] + spec.body_radius[b] - d
     return np.clip(depth, 0.0, None).max(axis=1)
+
+
+def _jerk(q: np.ndarray, dt: float) -> np.ndarray:
+    """Mean |third difference| / dt^3 of joint angles q (steps, env, dofs), NaN after an episode's end; NaN
+    for an env with fewer than 4 steps."""
+    if len(q) < 4:
+        return np.full(q.shape[1], np.nan)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # envs whose episode is shorter than 4 decisions
+        return np.nanmean(np.abs(np.diff(q, n=3, axis=0)) / dt**3, axis=(0, 2))
+
+
+def _tremble(q: np.ndarray, qd: np.ndarray, dt: float) -> np.ndarray:
+    """Sign changes of the joint rates qd (steps, env, dofs) per joint and second of episode (the steps where
+    q is finite)."""
+    with np.errstate(invalid="ignore"):
+        flips = (np.sign(qd[1:]) * np.sign(qd[:-1]) < 0).sum(0).sum(1)
+    steps = np.isfinite(q[:, :, 0]).sum(0)
+    return flips / np.maximum(steps * dt, dt) / q.shape[2]
 
 
 def play_rounds(env, act, episodes: int, max_steps: int = 100_000):
@@ -108,13 +140,7 @@ def proactive_metrics(env, policy, episodes: int) -> dict:
             ok |= d & env.last_flags["held_at_end"].cpu().numpy()
         shape = env.model.obj_shape.numpy()  # the round's throws (no auto-reset within a round)
         q, qd = np.array(qs), np.array(qds)  # (steps, env, dofs), NaN after the episode's end
-        with np.errstate(invalid="ignore"), warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # envs whose episode is shorter than 4 decisions
-            jerk = (np.nanmean(np.abs(np.diff(q, n=3, axis=0)) / dt**3, axis=(0, 2)) if len(q) > 3
-                    else np.full(n, np.nan))
-            flips = (np.sign(qd[1:]) * np.sign(qd[:-1]) < 0).sum(0).sum(1)
-        steps = np.isfinite(q[:, :, 0]).sum(0)
-        tremble = flips / np.maximum(steps * dt, dt) / fingers.sum()
+        jerk, tremble = _jerk(q, dt), _tremble(q, qd, dt)
         for e in range(n):
             rows.append({"shape": SHAPES[shape[e]], "success": float(ok[e]), "held_s": held_steps[e] * dt,
                          "first_contact_s": first[e], "slip_mm": slip[e] * 1e3, "jerk": jerk[e],
