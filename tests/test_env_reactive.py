@@ -106,3 +106,20 @@ def test_no_throw_is_out_of_reach_at_its_start():
     env = ReactiveEnv(256, "cpu", ReactiveConfig(seed=5))
     _, _, done, _ = env.step(torch.zeros(256, 7))
     assert not bool(done.any()), f"{int(done.sum())} of 256 throws ended on their first step"
+
+
+def test_palm_follows_every_change_of_the_arm_angles():
+    """_palm caches per version of q: every in-place write (step, reset, the timing env's copy_) gives the
+    palm of the new angles, equal to a fresh environment's at the same angles."""
+    env = ReactiveEnv(3, "cpu", ReactiveConfig(seed=2))
+    p0, _ = env._palm()
+    env.step(torch.ones(3, 7))
+    p1, n1 = env._palm()
+    assert (p1 - p0).norm(dim=1).min() > 1e-3
+    env.q.copy_(env.q * 0.5)
+    p2, n2 = env._palm()
+    fresh = ReactiveEnv(3, "cpu", ReactiveConfig(seed=2))
+    fresh.q.copy_(env.q)
+    fresh._palm_cache = None
+    pf, nf = fresh._palm()
+    assert torch.allclose(p2, pf) and torch.allclose(n2, nf) and not torch.allclose(p2, p1)

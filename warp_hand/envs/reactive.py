@@ -113,6 +113,7 @@ class ReactiveEnv(BatchedVecEnv):
                              for s in table.shapes])  # bounding radius per shape [m]
         n = num_envs
         self.q = torch.zeros(n, 7, device=self.device)
+        self._palm_cache = None
         self._q_wp = wp.from_torch(self.q)
         self.obj_pos = torch.zeros(n, 3, device=self.device)
         self.obj_vel = torch.zeros(n, 3, device=self.device)
@@ -163,12 +164,18 @@ class ReactiveEnv(BatchedVecEnv):
 
     # --- physics and rewards -----------------------------------------------------------------
     def _palm(self):
+        """Palm centre and normal (env, 3) of the current arm angles; also sets _wrist_R and _wrist_pos.
+        Computed once per change of self.q (torch counts in-place writes in q._version): the timing env asks
+        for them several times per tick."""
+        if self._palm_cache is not None and self._palm_cache[0] == self.q._version:
+            return self._palm_cache[1], self._palm_cache[2]
         pos, rot = self.fk(self._q_wp)
-        wpos, wrot = wp.to_torch(pos), wp.to_torch(rot)
+        wpos, wrot = wp.to_torch(pos).clone(), wp.to_torch(rot)
         R = quat_matrix(wrot)
         palm = wpos + (R @ self.palm_centre[:, None])[..., 0]
         self._wrist_R = R
         self._wrist_pos = wpos
+        self._palm_cache = (self.q._version, palm, R[:, :, 2])
         return palm, R[:, :, 2]
 
     def route(self, palm: torch.Tensor):
