@@ -123,3 +123,30 @@ def test_palm_follows_every_change_of_the_arm_angles():
     fresh._palm_cache = None
     pf, nf = fresh._palm()
     assert torch.allclose(p2, pf) and torch.allclose(n2, nf) and not torch.allclose(p2, p1)
+
+
+def test_a_palm_hit_pays_more_head_on():
+    """The step's reward at a hit: the weighted step terms + palm_hit_reward + hit_forward_bonus * r_forward,
+    r_forward = (e^(3 angle / 180) - 1) / (e^3 - 1) of the object's velocity against the palm normal."""
+    rewards = {}
+    for name, tilt in (("head-on", 0.0), ("side", 90.0)):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4))
+        env.g = torch.zeros(3)
+        palm, normal = env._palm()
+        side = torch.nn.functional.normalize(torch.cross(normal, torch.tensor([[0.0, 1.0, 0.0]]), dim=1), dim=1)
+        t = math.radians(tilt)
+        direction = -(normal * math.cos(t) + side * math.sin(t))  # the velocity's direction
+        env.obj_pos[:] = palm - direction * 0.02  # 2 cm before the palm centre: a hit after one step
+        env.obj_vel[:] = direction * 0.5
+        _, reward, done, extras = env.step(torch.zeros(1, 7))
+        assert bool(done[0]) and bool(env.last_flags["palm_hit"][0])
+        angle = 180.0 - tilt
+        forward = (math.exp(3 * angle / 180) - 1) / (math.exp(3) - 1)
+        c = env.cfg
+        log = extras["log"]
+        got = float(log["/reward/forward"])
+        assert abs(got - forward) < 2e-3
+        steps = c.weights[0] * log["/reward/disp"] + c.weights[1] * log["/reward/route"] + c.weights[2] * got
+        assert abs(float(reward[0]) - (steps + c.palm_hit_reward + c.hit_forward_bonus * got)) < 1e-4
+        rewards[name] = float(reward[0])
+    assert rewards["head-on"] > rewards["side"] + 15.0

@@ -37,6 +37,10 @@ def test_starting_the_proactive_brain_far_away_is_penalised():
     _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))  # the object is still 2-3 m away
     assert done.all() and not extras["time_outs"].any()
     assert extras["log"]["/reward/protime"] == -1.0
+    # the catching animation's setting: paid, but the throw goes on
+    env = make(protime_ends_episode=False)
+    _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))
+    assert not done.any() and extras["log"]["/reward/protime"] == -1.0 and bool(env.pro_on.all())
 
 
 def test_meta_heuristic_runs_the_whole_pipeline():

@@ -134,3 +134,31 @@ def test_torchrun_data_parallel_path_on_the_cpu(tmp_path):
     meta = json.loads((out / "policy.json").read_text())
     assert meta["world_size"] == 2 and meta["env_steps"] == 2 * 3 * 24 * 4
     assert read_checkpoint(str(out / "latest.pt"), "reactive")["meta"]["world_size"] == 2
+
+
+def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
+    """--init: iteration 0, the curriculum from --curriculum, the networks of the given run (a skeleton-hand run
+    for the soft hand here: the observation sizes agree). One iteration of PPO moves the weights a little;
+    a run from scratch with another seed has other weights altogether."""
+    root, _ = trained
+    ckpt = root / "proactive" / "latest.pt"
+    src = torch.load(str(ckpt), weights_only=False)["actor_state_dict"]
+    summary = train("proactive", str(tmp_path / "soft"), num_envs=2, max_iterations=1, hand="soft", init=str(ckpt),
+                    curriculum_starts=(0, 0, 0), progress=False)
+    assert summary["start_iteration"] == 0 and summary["iterations"] == 1 and summary["hand"] == "soft"
+    assert summary["init"]["hand"] == "skeleton" and summary["curriculum"]["lesson"] == 3
+    new = torch.load(str(tmp_path / "soft" / "latest.pt"), weights_only=False)["actor_state_dict"]
+    fresh = train("proactive", str(tmp_path / "fresh"), num_envs=2, max_iterations=1, hand="skeleton", seed=1,
+                  progress=False)  # (seed 0 would draw the source run's initial weights again)
+    other = torch.load(str(tmp_path / "fresh" / "latest.pt"), weights_only=False)["actor_state_dict"]
+    weights = [k for k in src if k.endswith("weight") and src[k].dim() == 2]
+    assert weights
+    for k in weights:
+        assert (new[k] - src[k]).abs().max() < 0.05 < (other[k] - src[k]).abs().max()
+    assert fresh["start_iteration"] == 0
+    with pytest.raises(ValueError, match="not both"):
+        train("proactive", str(tmp_path / "x"), num_envs=2, max_iterations=1, resume=str(ckpt), init=str(ckpt),
+              progress=False)
+    with pytest.raises(CheckpointError, match="reactive learner"):
+        train("proactive", str(tmp_path / "y"), num_envs=2, max_iterations=1, hand="skeleton",
+              init=str(root / "reactive" / "latest.pt"), progress=False)

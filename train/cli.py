@@ -15,6 +15,9 @@ def add_parser(sub) -> None:
     t.add_argument("--max-iterations", type=int, default=100)
     t.add_argument("--resume", default=None, metavar="CHECKPOINT",
                    help="continue from a checkpoint (e.g. OUT/latest.pt)")
+    t.add_argument("--init", default=None, metavar="CHECKPOINT",
+                   help="start a new run from another run's networks (e.g. a skeleton-hand run for the soft hand, "
+                        "or a run on other throws); iteration, optimizer and curriculum start afresh")
     t.add_argument("--config", default=None, metavar="FILE", help="JSON file overriding PPO settings (train/config.py)")
     t.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
     t.add_argument("--curriculum", default="100,200,300", help="iterations at which cube, capsule, prism join "
@@ -42,7 +45,7 @@ def run(a, error) -> int:
     try:
         summary = train(a.learner, a.out or f"runs/{a.learner}", a.device, a.num_envs, a.seed, a.max_iterations,
                         a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy},
-                        starts, progress=not a.no_progress, max_minutes=a.max_minutes)
+                        starts, progress=not a.no_progress, max_minutes=a.max_minutes, init=a.init)
     except (CheckpointError, ValueError) as exc:
         error(str(exc))
     if summary.get("rank", 0) != 0:  # torchrun: rank 0 reports

@@ -145,7 +145,7 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
 def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed: int = 0, max_iterations: int = 100,
           resume: str | None = None, config: str | None = None, hand: str = "soft", policies: dict | None = None,
           curriculum_starts: tuple[int, ...] = (100, 200, 300), progress: bool = True,
-          max_minutes: float | None = None) -> dict:
+          max_minutes: float | None = None, init: str | None = None) -> dict:
     """Train one learner; returns a summary (also written to out/policy.json). With max_minutes, training
     stops after the first iteration that ends past that wall time, and is saved and exported as if
     max_iterations had been reached."""
@@ -162,7 +162,12 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         raise ValueError(f"--out {out!r} is not writable")
     torch.manual_seed(seed)
     curriculum = ShapeCurriculum(starts=tuple(curriculum_starts)) if learner == "proactive" else None
+    if curriculum is not None:
+        curriculum.update(0)  # --curriculum 0,0,0: every shape from the first iteration
     infos = None
+    if resume and init:
+        raise ValueError("give --resume (continue a run) or --init (start a new run from its weights), not both")
+    init_meta = read_checkpoint(init, learner)["meta"] if init else None  # checked before the env is built
     if resume:
         infos = read_checkpoint(resume, learner)
         if curriculum is not None and infos["curriculum"]:
@@ -180,6 +185,13 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
                                   f"{infos['meta']['num_actions']} actions; this env has {env.obs_dim} and "
                                   f"{env.num_actions}")
         runner.load(resume, map_location=torch_device)
+    if init:  # a new run (iteration 0, fresh optimizer and curriculum) from another run's networks
+        if init_meta["obs_dim"] != env.obs_dim or init_meta["num_actions"] != env.num_actions:
+            raise CheckpointError(f"--init {init!r} has {init_meta['obs_dim']} observations and "
+                                  f"{init_meta['num_actions']} actions; this env has {env.obs_dim} and "
+                                  f"{env.num_actions}")
+        runner.load(init, load_cfg={"actor": True, "critic": True}, map_location=torch_device)
+        meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"]}
     start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
     steps_per_it = cfg.num_steps_per_env * num_envs
     bar = None

@@ -97,7 +97,7 @@ def main(argv=None) -> int:
 
     wp.config.log_level = wp.LOG_WARNING
     reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
-    env = TimingEnv(a.throws, reactive, proactive, a.device, TimingConfig(hand=a.hand, seed=a.seed))
+    env = TimingEnv(a.throws, reactive, proactive, a.device, TimingConfig(hand=a.hand, seed=a.seed, protime_ends_episode=False))
     print(json.dumps(summarize(measure(env, meta))))
     return 0
 

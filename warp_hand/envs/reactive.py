@@ -22,10 +22,10 @@ Rewards (weights -0.1, 0.35, 0.65 on the step terms):
   no point of its remaining path within it, or below the lowest reachable height) or behind the shoulder.
 
 Two deviations, measured or argued where they are set: r_route reaches 60 cm, not 30 (route_max), and
-the palm hit pays palm_hit_reward = 10, not the thesis's +1. The step terms are positive
-(up to 1 per step), and the hit ends the episode, so with +1 a hit is worth less than dodging the object
-and collecting the step terms until it flies past (about 0.9 / (1 - 0.9) = 9 at gamma 0.9).
-10 makes a hit worth at least as much as any sequence of step rewards.
+the palm hit pays 5 + 25 r_forward, not the thesis's +1. The step terms are positive (up to 1 per step),
+and the hit ends the episode, so with +1 a hit is worth less than dodging the object and collecting the
+step terms until it flies past (about 0.9 / (1 - 0.9) = 9 at gamma 0.9); and the proactive brain can catch
+only what comes at the palm, so a head-on hit pays more (palm_hit_reward, hit_forward_bonus).
 Implements rsl-rl's VecEnv contract like ProactiveEnv.
 """
 from __future__ import annotations
@@ -70,15 +70,15 @@ class ReactiveConfig:
     weights: tuple[float, float, float] = (-0.1, 0.35, 0.65)
     disp_scaled_by_distance: bool = True
     """r_disp scaled by (1 - dist / maxDist) as Eq. 5.1; False: a constant penalty (the ablation of Section 6.7)."""
-    palm_hit_reward: float = 10.0
-    """Terminal reward of a palm hit (thesis: 1; see the module docstring for why we pay more)."""
-    hit_forward_bonus: float = 0.0
+    palm_hit_reward: float = 5.0
+    """Flat part of the terminal reward of a palm hit (thesis: 1 for any hit; see the module docstring)."""
+    hit_forward_bonus: float = 25.0
     """Our addition for the catching pipeline: a palm hit pays palm_hit_reward + hit_forward_bonus * r_forward
-    of the hit (r_forward: 1 head-on, 0.18 side-on at 90 degrees, less from behind). With 0 (the thesis's flat
-    hit reward) the shipped brain meets the object 53 degrees off head-on at the median in the pipeline, and
-    25% of the objects come from the side or behind the palm, where no finger motion catches them. Paying
-    palm_hit_reward * r_forward alone (no flat part) made hits rarer than dodging: 37% hits, though at 23
-    degrees (TRAINING.md)."""
+    of the hit (r_forward: 1 head-on, 0.18 side-on at 90 degrees, less from behind): 30 head-on, 9.5 side-on.
+    Measured (same seed and budget, TRAINING.md): a flat 10 for any hit gives 93.8% hits but 58 degrees off
+    head-on on average, and in the whole pipeline 22% of the objects reach the proactive brain from behind the
+    palm; 5 + 25 r_forward gives 91.5% hits at 35 degrees, and 1% from behind. 10 r_forward alone (no flat
+    part) made dodging pay more than hitting: 37% hits."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""

@@ -51,6 +51,11 @@ class TimingConfig:
     hold_s: float = 1.0
     max_s: float = 3.0
     seed: int = 0
+    protime_ends_episode: bool = True
+    """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
+    catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
+    after the object touched the palm may still catch it, and a proactive phase started beyond 24 cm ends on
+    distance only once the object has come within 24 cm and left."""
 
 
 class TimingEnv(BatchedVecEnv):
@@ -77,7 +82,7 @@ class TimingEnv(BatchedVecEnv):
         z = lambda dtype=torch.float32: torch.zeros(n, dtype=dtype, device=self.device)  # noqa: E731
         self.re_on, self.pro_on = z(torch.bool), z(torch.bool)
         self.pro_timer, self.pro_time = z(), z()
-        self.palm_hit, self.held = z(torch.bool), z(torch.bool)
+        self.palm_hit, self.held, self.came_near = z(torch.bool), z(torch.bool), z(torch.bool)
         self._steps_t = z(torch.long)
         d = self.model.device
         self._pro_obs = wp.zeros((n, self.pro_obs_dim), dtype=float, device=d)
@@ -146,11 +151,17 @@ class TimingEnv(BatchedVecEnv):
         inside = wp.to_torch(sim.derived.touch_count)[:, :2].sum(1) > 0
         self.held = inside
         dist = (re.obj_pos - palm).norm(dim=1)
-        pro_end = self.pro_on & ((self.pro_time >= c.hold_s) | (dist > c.start_window[1]))
+        self.came_near |= self.pro_on & (dist <= c.start_window[1])
+        gone = dist > c.start_window[1]
+        if not c.protime_ends_episode:  # a brain started early waits for the object to come and go
+            gone &= self.came_near
+        pro_end = self.pro_on & ((self.pro_time >= c.hold_s) | gone)
         r_steady = torch.where(pro_end, torch.where(inside, 1.0, -1.0), 0.0)
         terms = torch.stack([r_re, r_pro, r_repos, r_protime, r_steady], 1)
         reward = 0.5 * r_re + 0.5 * r_pro + r_repos + r_protime + r_steady
-        terminated = (r_repos != 0) | (r_protime != 0) | pro_end
+        terminated = (r_repos != 0) | pro_end
+        if c.protime_ends_episode:
+            terminated |= r_protime != 0
         return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside})
 
     # --- internals -------------------------------------------------------------------------------
@@ -209,7 +220,7 @@ class TimingEnv(BatchedVecEnv):
                        wp.array(np.tile([0, 0, 0, 1.0], (n, 1)).astype(np.float32), dtype=wp.quat, device=m.device),
                        wp.from_torch(re.obj_vel.contiguous(), dtype=wp.vec3),
                        wp.zeros(n, dtype=wp.vec3, device=m.device))
-        for t in (self.re_on, self.pro_on, self.palm_hit, self.held):
+        for t in (self.re_on, self.pro_on, self.palm_hit, self.held, self.came_near):
             t[mask] = False
         self.pro_timer[mask] = 0.0
         self.pro_time[mask] = 0.0
