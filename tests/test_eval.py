@@ -7,16 +7,39 @@ from warp_hand.cli import main
 def test_eval_writes_the_report_and_names_what_it_skipped(tmp_path):
     out, js = tmp_path / "rep", tmp_path / "r.json"
     assert main(["eval", "--throws", "4", "--only", "6.3,6.7", "--out", str(out), "--json", str(js),
-                 "--policies", str(tmp_path)]) == 0
-    assert {p.name for p in out.iterdir()} == {"REPORT.md", "results.csv", "results.json", "success.png"}
+                 "--policies", str(tmp_path), "--videos", "1"]) == 0
+    assert {p.name for p in out.iterdir()} == {"REPORT.md", "results.csv", "results.json", "success.png", "videos"}
+    # 6.3's side-by-side video (the shipped skeleton brain against the random one); 6.4 and 6.5 need
+    # proactive_soft.pt, which is not shipped, and are not asked for here
+    assert [p.name for p in (out / "videos").iterdir()] == ["6.3_sphere_0.mp4"]
+    assert (out / "videos" / "6.3_sphere_0.mp4").stat().st_size > 10_000
     doc = json.loads(js.read_text())
     heur = doc["configs"]["6.3 skeleton hand, heuristic proactive"]
     assert heur["all"]["episodes"] == 4 and 0.0 <= heur["all"]["success"] <= 1.0
     assert set(heur) - {"all"} <= {"sphere", "cube", "capsule", "prism"}
     for v in heur.values():
         assert {"success", "held_s", "jerk", "tremble_per_s", "penetration_mm", "slip_mm"} <= set(v)
-    ours = doc["configs"]["6.7 forward 0.65, distance-scaled displacement (ours)"]  # the shipped reactive brain
+    ours = doc["configs"]["6.7 shipped: forward 0.65, distance-scaled, hit 5 + 25 r_forward"]
     assert ours["all"]["episodes"] == 4
     assert "reactive_forward05.pt" in doc["skipped"]["6.7 forward 0.5"]
     report = (out / "REPORT.md").read_text()
     assert "## 6.7" in report and "Thesis:" in report and "skipped forward 0.5" in report
+    assert "(videos/6.3_sphere_0.mp4)" in report
+
+
+def test_side_by_side_clips_start_from_the_same_throw():
+    import numpy as np
+    import torch
+
+    from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
+    from warp_hand.heuristics import RandomProactive
+    from warp_hand.side_by_side import record_episode
+
+    envs = [ProactiveEnv(1, "cpu", ProactiveConfig(hand="skeleton", seed=5, shapes=(3,))) for _ in range(2)]
+    still = record_episode(envs[0], lambda obs: torch.zeros(1, 17))
+    rand = record_episode(envs[1], RandomProactive(seed=5))
+    assert np.array_equal(still["obj_pos"][0], rand["obj_pos"][0])  # the same throw
+    assert not np.allclose(still["P"][-1], rand["P"][-1])  # different brains, different hands
+    # 50 frames a second of the 1 kHz simulation: one every 20 substeps, up to 1 s of episode
+    assert np.allclose(np.diff(still["t"]), 0.02) and len(still["t"]) <= 50
+    assert still["P"].shape[1:] == (envs[0].model.num_bones, 3) and still["touch"].shape[1] == 35

@@ -41,6 +41,9 @@ def add_parser(sub) -> None:
     e.add_argument("--policies", default=None, metavar="DIR")
     e.add_argument("--seed", type=int, default=1)
     e.add_argument("--only", default=None, help="comma-separated sections to run, e.g. 6.3,6.7")
+    e.add_argument("--videos", type=int, default=2,
+                   help="side-by-side MP4s per section of two proactive brains on the same throw (6.3-6.5), "
+                        "one shape each; default 2, 0 for none")
 
 
 def _find(folders: list[Path], name: str) -> Path | None:
@@ -55,8 +58,9 @@ def _configs():
         c.append((sec, f"{hand} hand, heuristic proactive", "proactive", [], {"hand": hand, "heuristic": True}))
     c.append(("6.6", "trained meta", "pipeline", ["reactive", "proactive_soft", "timing"], {"meta": "trained"}))
     c.append(("6.6", "heuristic meta", "pipeline", ["reactive", "proactive_soft"], {"meta": "heuristic"}))
-    for name, file in (("forward 0.65, distance-scaled displacement (ours)", "reactive"),
-                       ("forward 0.5", "reactive_forward05"), ("constant displacement penalty", "reactive_constdisp")):
+    for name, file in (("forward 0.65, distance-scaled displacement, flat hit reward 10", "reactive_flat_hit"),
+                       ("forward 0.5", "reactive_forward05"), ("constant displacement penalty", "reactive_constdisp"),
+                       ("shipped: forward 0.65, distance-scaled, hit 5 + 25 r_forward", "reactive")):
         c.append(("6.7", name, "reactive", [file], {"file": file}))
     return c
 
@@ -82,8 +86,49 @@ def run_eval(a) -> int:
         # the policies of one configuration come from one folder: the first that holds all of them
         folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), folders[-1])
         results[key] = _run_one(kind, opt, folder, a, n)
-    _write(a, results, skipped)
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="warp-hand-eval-videos-") as video_dir:
+        videos = _videos(a, folders, only, Path(video_dir)) if a.videos else {}
+        _write(a, results, skipped, videos, Path(video_dir))
     return 0
+
+
+VIDEO_PAIRS = (  # (section, (brain, hand) left, (brain, hand) right); brain None is the random heuristic
+    ("6.3", ("proactive_skeleton", "skeleton"), (None, "skeleton")),
+    ("6.4", ("proactive_soft", "soft"), (None, "soft")),
+    ("6.5", ("proactive_soft", "soft"), ("proactive_skeleton", "skeleton")),
+)
+
+
+def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str]]:
+    """Side-by-side MP4s, rendered into video_dir (_write moves them with the rest): {section: [file]}."""
+    from .envs.proactive import ProactiveConfig, ProactiveEnv
+    from .heuristics import RandomProactive
+    from .side_by_side import record_episode, render_side_by_side
+
+    made: dict[str, list[str]] = {}
+    for sec, left, right in VIDEO_PAIRS:
+        if only and sec not in only:
+            continue
+        files = {b: _find(folders, b) for b, _ in (left, right) if b}
+        if not all(files.values()):
+            continue
+        for k in range(a.videos):
+            shape = (0, 3, 1, 2)[k % 4]
+            envs, clips, titles = [], [], []
+            for brain, hand in (left, right):
+                env = ProactiveEnv(1, a.device, ProactiveConfig(hand=hand, seed=a.seed + k, shapes=(shape,)))
+                policy = RandomProactive(seed=a.seed + k) if brain is None else _policy(
+                    files[brain].parent, brain, env.obs_dim, 17)
+                envs.append(env)
+                clips.append(record_episode(env, policy))
+                titles.append(f"{hand} hand, {'trained' if brain else 'heuristic (random)'} brain")
+            name = f"{sec}_{SHAPES[shape]}_{k}.mp4"
+            render_side_by_side(str(video_dir / name), tuple(envs), tuple(clips), tuple(titles))
+            print(f"eval: video {name}")
+            made.setdefault(sec, []).append(name)
+    return made
 
 
 def _policy(folder: Path, name: str, obs_dim: int, actions: int):
@@ -127,9 +172,16 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
     return summarize(rows)
 
 
-def _write(a, results: dict, skipped: dict) -> None:
+def _write(a, results: dict, skipped: dict, videos: dict, video_dir: Path) -> None:
+    import shutil
+
     out = Path(a.out)
     with staged_output(a.out) as tmp:
+        if videos:
+            (tmp / "videos").mkdir()
+            for names in videos.values():
+                for name in names:
+                    shutil.move(str(video_dir / name), tmp / "videos" / name)
         doc = {"configs": results, "skipped": skipped, "throws": a.throws, "seed": a.seed, "device": a.device}
         (tmp / "results.json").write_text(json.dumps(doc, indent=1))
         with open(tmp / "results.csv", "w", newline="") as f:
@@ -140,7 +192,7 @@ def _write(a, results: dict, skipped: dict) -> None:
                     w.writerow([name, shape, v.get("episodes"), *[v.get(m) for m in METRICS],
                                 v.get("hit_angle_off_head_on_deg")])
         plots = _plots(tmp, results)
-        (tmp / "REPORT.md").write_text(_report(a, results, skipped, plots))
+        (tmp / "REPORT.md").write_text(_report(a, results, skipped, plots, videos))
     if a.json:
         Path(a.json).write_text(json.dumps({"configs": results, "skipped": skipped}, indent=1))
     print(f"eval: wrote {out}/REPORT.md, results.csv, results.json")
@@ -175,7 +227,7 @@ def _fmt(v, digits=3):
     return "-" if v is None else (f"{v:.{digits}f}" if isinstance(v, float) else str(v))
 
 
-def _report(a, results: dict, skipped: dict, plots: list[str]) -> str:
+def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> str:
     lines = ["# warp-hand eval", "",
              f"{a.throws} throws per configuration, seed {a.seed}, device {a.device}; the same throws for every "
              "configuration of a section. Metrics: see `warp_hand/evaluation.py`.", ""]
@@ -185,6 +237,7 @@ def _report(a, results: dict, skipped: dict, plots: list[str]) -> str:
             have = [k for k in results if k.startswith(("6.3", "6.4")) and "trained" in k]
             lines += ["Ours: the trained rows of 6.3 (skeleton) and 6.4 (soft) below." if len(have) == 2 else
                       "Ours: needs both proactive_skeleton.pt and proactive_soft.pt.", ""]
+            lines += [f"- video: [videos/{v}](videos/{v})" for v in videos.get(sec, [])]
             continue
         rows = {k: v for k, v in results.items() if k.startswith(sec)}
         for k, why in skipped.items():
@@ -200,8 +253,12 @@ def _report(a, results: dict, skipped: dict, plots: list[str]) -> str:
                 for shape, v in per.items():
                     lines.append(f"| {k[len(sec) + 1:]} | {shape} | {v.get('episodes')} | "
                                  + " | ".join(_fmt(v.get(c)) for c in cols) + " |")
+        if videos.get(sec):
+            lines += ["", "Side by side on the same throw (left, right as titled in the video):", ""]
+            lines += [f"- [videos/{v}](videos/{v})" for v in videos[sec]]
         lines.append("")
-    lines += ["Side-by-side videos are not made yet (use `warp-hand catch` per configuration)."]
+    lines += ["Videos: 6.3-6.5 side by side in `videos/` (`--videos K` per section); the whole pipeline of 6.6 "
+              "with `warp-hand catch --meta trained|heuristic` on the same `--seed`."]
     if plots:
         lines += ["", *[f"![{p}]({p})" for p in plots]]
     return "\n".join(lines) + "\n"
@@ -212,6 +269,8 @@ def main_eval(a, error) -> int:
         error(f"--throws must be at least 1, not {a.throws}")
     if a.num_envs is not None and a.num_envs < 1:
         error(f"--num-envs must be at least 1, not {a.num_envs}")
+    if a.videos < 0:
+        error(f"--videos must be 0 or more, not {a.videos}")
     if a.only:
         bad = set(a.only.split(",")) - {"6.3", "6.4", "6.5", "6.6", "6.7"}
         if bad:
