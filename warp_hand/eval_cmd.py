@@ -131,6 +131,21 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
     return made
 
 
+def _train_env(folder: Path, name: str) -> dict:
+    """The env overrides a policy was trained with (its <name>.json from `warp-hand train`), {} if none."""
+    meta = folder / f"{name}.json"
+    return dict(json.loads(meta.read_text())["ppo"].get("env") or {}) if meta.is_file() else {}
+
+
+def _describe_throws(overrides: dict) -> str:
+    from .envs.proactive import ProactiveConfig
+    from .train.run import env_config
+
+    c = env_config(ProactiveConfig, overrides)
+    return (f"{c.speed[0]:g}-{c.speed[1]:g} m/s from {c.distance[0]:g}-{c.distance[1]:g} m, "
+            + (f"within {c.approach_deg:g} deg of the palm normal" if c.approach_deg else "on the palm normal"))
+
+
 def _policy(folder: Path, name: str, obs_dim: int, actions: int):
     from .train.run import load_policy
 
@@ -142,18 +157,21 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
         from .envs.proactive import ProactiveConfig, ProactiveEnv
         from .evaluation import proactive_metrics
         from .heuristics import RandomProactive
+        from .train.run import env_config
 
-        env = ProactiveEnv(n, a.device, ProactiveConfig(hand=opt["hand"], seed=a.seed))
+        # both brains of a section on the trained brain's training throws (its policy.json's env overrides)
+        overrides = _train_env(folder, f"proactive_{opt['hand']}")
+        env = ProactiveEnv(n, a.device, env_config(ProactiveConfig, overrides, hand=opt["hand"], seed=a.seed))
         brain = (RandomProactive(seed=a.seed) if opt.get("heuristic")
                  else _policy(folder, f"proactive_{opt['hand']}", env.obs_dim, 17))
-        return proactive_metrics(env, brain, a.throws)
+        out = proactive_metrics(env, brain, a.throws)
+        out["all"]["throws"] = _describe_throws(overrides)
+        return out
     if kind == "reactive":
         from .train.evaluate import evaluate
 
-        meta_file = folder / f"{opt['file']}.json"
-        env = json.loads(meta_file.read_text())["ppo"].get("env") if meta_file.is_file() else None
         r = evaluate("reactive", str(folder / f"{opt['file']}.pt"), n, a.throws, a.device, seed=a.seed,
-                     env_overrides=env)
+                     env_overrides=_train_env(folder, opt["file"]) or None)
         out = {s: {"episodes": v["episodes"], "success": v["success"]} for s, v in r["per_shape"].items()}
         out["all"] = {"episodes": r["episodes"], "success": r["success"],
                       "hit_angle_off_head_on_deg": r["hit_angle_off_head_on_deg"]["mean"]}
@@ -235,7 +253,9 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
         lines += [f"## {sec}", "", f"Thesis: {THESIS[sec]}", ""]
         if sec == "6.5":
             have = [k for k in results if k.startswith(("6.3", "6.4")) and "trained" in k]
-            lines += ["Ours: the trained rows of 6.3 (skeleton) and 6.4 (soft) below." if len(have) == 2 else
+            lines += ["Ours: the trained rows of 6.3 (skeleton) and 6.4 (soft), each on its brain's training throws "
+                      "(their Throws lines); where those differ, the rows do not compare the hands alone."
+                      if len(have) == 2 else
                       "Ours: needs both proactive_skeleton.pt and proactive_soft.pt.", ""]
             lines += [f"- video: [videos/{v}](videos/{v})" for v in videos.get(sec, [])]
             continue
@@ -253,6 +273,10 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
                 for shape, v in per.items():
                     lines.append(f"| {k[len(sec) + 1:]} | {shape} | {v.get('episodes')} | "
                                  + " | ".join(_fmt(v.get(c)) for c in cols) + " |")
+            throws = sorted({per["all"]["throws"] for per in rows.values() if "throws" in per.get("all", {})})
+            if throws:
+                lines += ["", "Throws (the trained brain's training distribution, for both brains): "
+                          + "; ".join(throws) + "."]
         if videos.get(sec):
             lines += ["", "Side by side on the same throw (left, right as titled in the video):", ""]
             lines += [f"- [videos/{v}](videos/{v})" for v in videos[sec]]
