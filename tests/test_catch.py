@@ -178,3 +178,14 @@ def test_unwritable_output_folder(policies, tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["catch", "--policies", str(policies), "--out", str(target), "--no-progress"])
     assert "exists and is not a folder" in capsys.readouterr().err
+
+
+def test_readme_main_command_with_the_shipped_brains(tmp_path):
+    """README's main job (`warp-hand catch --meta heuristic`): the shipped reactive and soft-hand proactive
+    brains on one throw, CPU, writing every file."""
+    out = tmp_path / "catch-out"
+    assert main(["catch", "--meta", "heuristic", "--out", str(out), "--fps", "20", "--no-progress"]) == 0
+    assert {p.name for p in out.iterdir()} == {"frames.npz", "summary.json", "catch.glb", "catch.mp4"}
+    summary = json.loads((out / "summary.json").read_text())
+    assert isinstance(summary["caught"], bool) and summary["real_time_factor"] > 0
+    assert (out / "catch.mp4").stat().st_size > 10_000
