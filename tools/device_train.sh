@@ -4,8 +4,10 @@
 # the run (less the numbered checkpoints) to $OUT/runs/LEARNER. /tmp/runs stays while the machine is warm,
 # so the next call can pass --resume /tmp/runs/LEARNER/latest.pt.
 set -uo pipefail
-export PYTHONPATH=/tmp/pkg:/tmp/site PYTHONUNBUFFERED=1
-rm -rf /tmp/pkg && mkdir -p /tmp/pkg && cp -r warp_hand /tmp/pkg/ && cp -r kernels assets train /tmp/pkg/warp_hand/
+export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1
+# the checkout's warp_hand/ comes first on sys.path (python -m / -c run from here), so give it the folders that
+# pyproject maps into the package (on this disposable copy of the working tree)
+for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done
 OUT=${OUT:-/tmp/out}; minutes=$1; learner=$2; shift 2
 run=/tmp/runs/$learner
 mkdir -p "$run" "$OUT/runs"
