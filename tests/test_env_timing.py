@@ -87,3 +87,30 @@ def test_the_reactive_brain_sees_each_tick():
         obj = env.reactive_env.obj_pos - env.reactive_env.shoulder
         assert torch.allclose(seen[-1][:, 16:19], obj, atol=0.15)  # one 17 ms tick of flight at most
     assert not torch.allclose(seen[0][:, 16:19], seen[-1][:, 16:19])
+
+
+def test_catching_shortcuts_change_nothing_but_the_rewards():
+    """rewards=False (the catching animation) and skipping the proactive brain on ticks where no env decides
+    give the same trajectory, dones and flags as the full computation; only the step rewards are 0."""
+    import numpy as np
+
+    runs = []
+    for rewards, skip in ((True, False), (False, True)):
+        # a stateless brain (obs -> actions; the random heuristic would draw its numbers on other ticks)
+        env = TimingEnv(3, still_arm, lambda o: torch.sin(7.0 * o[:, 10:27]), "cpu",
+                        TimingConfig(hand="skeleton", seed=6, rewards=rewards))
+        env._skip_idle_proactive = skip
+        env.auto_reset = False
+        meta = MetaHeuristic(0.6)  # start the proactive brain early: many ticks with decisions and without
+        obs = env.get_observations()["policy"]
+        trace = []
+        for _ in range(90):
+            out, rew, done, _ = env.step(meta(obs))
+            obs = out["policy"]
+            trace.append((env.sim.state.q.numpy().copy(), env.sim.state.obj_pos.numpy().copy(), done.numpy().copy(),
+                          env.last_flags["held_at_end"].numpy().copy(), rew.numpy().copy()))
+        assert bool(env.pro_on.any())  # the proactive brain ran (and decided on some ticks only)
+        runs.append(trace)
+    for (qa, pa, da, ha, ra), (qb, pb, db, hb, rb) in zip(*runs):
+        assert np.array_equal(qa, qb) and np.array_equal(pa, pb) and np.array_equal(da, db) and np.array_equal(ha, hb)
+    assert any(np.abs(t[4]).sum() > 0 for t in runs[0])  # the full run pays step rewards

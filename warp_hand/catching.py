@@ -123,7 +123,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     `record` envs. An env's episode ends as the timing environment ends it (caught = an inside sensor
     touches the object when the proactive phase ends); frames go on until every env has ended."""
     n = len(throws)
-    cfg = TimingConfig(hand=hand, seed=seed, max_s=max_s, protime_ends_episode=False)
+    cfg = TimingConfig(hand=hand, seed=seed, max_s=max_s, protime_ends_episode=False, rewards=False)
     env = TimingEnv(n, reactive, proactive, device, cfg)
     env.auto_reset = False
     t = lambda x, dt=torch.float32: torch.as_tensor(np.asarray(x), dtype=dt)  # noqa: E731

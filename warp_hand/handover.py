@@ -97,7 +97,7 @@ def main(argv=None) -> int:
 
     wp.config.log_level = wp.LOG_WARNING
     reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
-    cfg = TimingConfig(hand=a.hand, seed=a.seed, protime_ends_episode=False)
+    cfg = TimingConfig(hand=a.hand, seed=a.seed, protime_ends_episode=False, rewards=False)
     env = TimingEnv(a.throws, reactive, proactive, a.device, cfg)
     print(json.dumps(summarize(measure(env, meta))))
     return 0

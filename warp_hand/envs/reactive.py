@@ -212,15 +212,29 @@ class ReactiveEnv(BatchedVecEnv):
         angle = torch.rad2deg(torch.acos((v * normal).sum(1).clamp(-1.0, 1.0)))
         r_forward = (torch.exp(3.0 * angle / 180.0) - 1.0) / e3
         self.last_angle = angle  # [deg] between the object's velocity and the palm normal (180: head-on)
+        r_hit, r_pos = self._terminal()
+        return torch.stack([r_disp, r_route, r_forward, r_hit, r_pos], 1)
+
+    def _terminal(self, reachable_ahead: torch.Tensor | None = None):
+        """(r_hit, r_pos) of the current state: the palm hit (+1), and -1 for an object out of reach (beyond
+        the reach with no reachable point left on its path - a lob rising toward the character moves away
+        from the shoulder at first but still comes into reach - or below it) or behind the shoulder.
+        reachable_ahead: the route's (route() leaves it in self._reachable_ahead)."""
+        c = self.cfg
+        if reachable_ahead is None:
+            reachable_ahead = self._reachable_ahead
         hit = self._palm_hit()
         rel = self.obj_pos - self.shoulder
-        # out of reach: beyond the reach with no reachable point left on its path (a lob rising toward the
-        # character moves away from the shoulder at first but still comes into reach), or below it
-        out = ((rel.norm(dim=1) > c.reach) & ~self._reachable_ahead) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)
+        out = ((rel.norm(dim=1) > c.reach) & ~reachable_ahead) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)
         behind = rel[:, 2] < -0.05
-        r_hit = hit.float()
-        r_pos = torch.where(~hit & (out | behind), -torch.ones_like(dist), torch.zeros_like(dist))
-        return torch.stack([r_disp, r_route, r_forward, r_hit, r_pos], 1)
+        r_pos = torch.where(~hit & (out | behind), -1.0, 0.0)
+        return hit.float(), r_pos
+
+    def reachable_ahead(self) -> torch.Tensor:
+        """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
+        ts = torch.linspace(0.0, 2.0, 81, device=self.device)
+        path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
+        return ((path - self.shoulder).norm(dim=-1) <= self.cfg.reach).any(dim=1)
 
     def _palm_hit(self) -> torch.Tensor:
         """The object overlaps the palm plate: its distance to the plate is below its bounding radius

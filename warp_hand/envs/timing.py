@@ -51,6 +51,9 @@ class TimingConfig:
     hold_s: float = 1.0
     max_s: float = 3.0
     seed: int = 0
+    rewards: bool = True
+    """False (the catching animation): only the terms that end an episode are computed (palm hit, out of
+    reach, the proactive phase's end); the step rewards of both brains are left at 0."""
     protime_ends_episode: bool = True
     """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
@@ -76,6 +79,7 @@ class TimingEnv(BatchedVecEnv):
         self.reactive, self.proactive = reactive, proactive
         # the proactive environment's action table and observations, on this env's sim
         self._pro_actions = ActionTable(self.model)
+        self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
         self._check_policy(proactive, self.pro_obs_dim, 17, "proactive")
@@ -126,11 +130,15 @@ class TimingEnv(BatchedVecEnv):
         sim.set_wrist_target(pos, rot, self.tick)
         # proactive brain: decides when its 40 ms are up
         decide = self.pro_on & (self.pro_timer >= c.proactive_period_s - 1e-9)
-        self._pro_observe()
-        with torch.no_grad():
-            pa = self.proactive(wp.to_torch(self._pro_obs)).clamp(-1, 1) * decide[:, None]
-        wp.to_torch(self._pro_act).copy_(pa)
-        self._pro_actions.apply(self._pro_act, sim.control.q_target, ProactiveConfig().action_strength_deg)
+        # on the CPU a tick where no env decides skips the proactive brain (zero actions leave the targets as
+        # they are: within the clamps since the last decision); on CUDA the check would be a host sync. (A
+        # brain with its own random state, like the random heuristic, then draws on other ticks.)
+        if not self._skip_idle_proactive or bool(decide.any()):
+            self._pro_observe()
+            with torch.no_grad():
+                pa = self.proactive(wp.to_torch(self._pro_obs)).clamp(-1, 1) * decide[:, None]
+            wp.to_torch(self._pro_act).copy_(pa)
+            self._pro_actions.apply(self._pro_act, sim.control.q_target, ProactiveConfig().action_strength_deg)
         self.pro_timer = torch.where(decide, torch.zeros_like(self.pro_timer), self.pro_timer) + self.tick
         self.pro_time += self.tick * self.pro_on
         sim.step()
@@ -138,12 +146,18 @@ class TimingEnv(BatchedVecEnv):
         # rewards
         self._sync_object_to_reactive()
         palm, normal = re._palm()
-        re_terms = re._rewards(moved, palm, normal)
-        w = re.cfg.weights
-        r_re = (w[0] * re_terms[:, 0] + w[1] * re_terms[:, 1] + w[2] * re_terms[:, 2]) * self.re_on
-        pro_terms = self._pro_rewards()
-        pw = ProactiveConfig().weights
-        r_pro = (pw[0] * pro_terms[:, 0] + pw[1] * pro_terms[:, 1] + pw[2] * pro_terms[:, 2]) * self.pro_on
+        if c.rewards:
+            re_terms = re._rewards(moved, palm, normal)
+            w = re.cfg.weights
+            r_re = (w[0] * re_terms[:, 0] + w[1] * re_terms[:, 1] + w[2] * re_terms[:, 2]) * self.re_on
+            pro_terms = self._pro_rewards()
+            pw = ProactiveConfig().weights
+            r_pro = (pw[0] * pro_terms[:, 0] + pw[1] * pro_terms[:, 1] + pw[2] * pro_terms[:, 2]) * self.pro_on
+        else:
+            r_hit, r_pos = re._terminal(re.reachable_ahead())
+            re_terms = torch.zeros(self.num_envs, 5, device=self.device)
+            re_terms[:, 3], re_terms[:, 4] = r_hit, r_pos
+            r_re = r_pro = torch.zeros_like(r_hit)
         hit = re_terms[:, 3] > 0
         self.palm_hit |= hit
         r_protime = torch.where(hit & ~self.pro_on, -1.0, r_protime)
