@@ -43,3 +43,20 @@ def test_side_by_side_clips_start_from_the_same_throw():
     # 50 frames a second of the 1 kHz simulation: one every 20 substeps, up to 1 s of episode
     assert np.allclose(np.diff(still["t"]), 0.02) and len(still["t"]) <= 50
     assert still["P"].shape[1:] == (envs[0].model.num_bones, 3) and still["touch"].shape[1] == 35
+
+
+def test_both_brains_of_a_section_get_the_trained_brains_throws(tmp_path):
+    """The shipped soft-hand brain was trained on the pipeline's throws (its policy.json's env overrides): it is
+    evaluated on them, and so is the heuristic brain it is compared with, though --policies (searched first)
+    holds neither brain."""
+    from warp_hand.policies import shipped_dir
+
+    want = json.loads((shipped_dir() / "proactive_soft.json").read_text())["ppo"]["env"]
+    js = tmp_path / "r.json"
+    assert main(["eval", "--throws", "2", "--only", "6.4", "--videos", "0", "--out", str(tmp_path / "o"),
+                 "--json", str(js), "--policies", str(tmp_path)]) == 0
+    configs = json.loads(js.read_text())["configs"]
+    throws = {v["all"]["throws"] for v in configs.values()}
+    lo, hi = want["speed"]
+    assert len(configs) == 2 and throws == {f"{lo:g}-{hi:g} m/s from 0.16-0.24 m, within "
+                                            f"{want['approach_deg']:g} deg of the palm normal"}

@@ -85,6 +85,9 @@ def run_eval(a) -> int:
         print(f"eval: {key} ({a.throws} throws)")
         # the policies of one configuration come from one folder: the first that holds all of them
         folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), folders[-1])
+        if kind == "proactive":  # both brains of a section on the trained brain's training throws
+            trained = _find(folders, f"proactive_{opt['hand']}")
+            opt = {**opt, "env": _train_env(trained.parent, trained.stem) if trained else {}}
         results[key] = _run_one(kind, opt, folder, a, n)
     import tempfile
 
@@ -106,6 +109,7 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
     from .envs.proactive import ProactiveConfig, ProactiveEnv
     from .heuristics import RandomProactive
     from .side_by_side import record_episode, render_side_by_side
+    from .train.run import env_config
 
     made: dict[str, list[str]] = {}
     for sec, left, right in VIDEO_PAIRS:
@@ -114,11 +118,13 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
         files = {b: _find(folders, b) for b, _ in (left, right) if b}
         if not all(files.values()):
             continue
+        overrides = _train_env(files[left[0]].parent, left[0])  # the left brain's training throws, for both
         for k in range(a.videos):
             shape = (0, 3, 1, 2)[k % 4]
             envs, clips, titles = [], [], []
             for brain, hand in (left, right):
-                env = ProactiveEnv(1, a.device, ProactiveConfig(hand=hand, seed=a.seed + k, shapes=(shape,)))
+                env = ProactiveEnv(1, a.device, env_config(ProactiveConfig, overrides, hand=hand, seed=a.seed + k,
+                                                           shapes=(shape,)))
                 policy = RandomProactive(seed=a.seed + k) if brain is None else _policy(
                     files[brain].parent, brain, env.obs_dim, 17)
                 envs.append(env)
@@ -159,8 +165,7 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
         from .heuristics import RandomProactive
         from .train.run import env_config
 
-        # both brains of a section on the trained brain's training throws (its policy.json's env overrides)
-        overrides = _train_env(folder, f"proactive_{opt['hand']}")
+        overrides = opt["env"]  # the trained brain's training throws (its policy.json's env overrides)
         env = ProactiveEnv(n, a.device, env_config(ProactiveConfig, overrides, hand=opt["hand"], seed=a.seed))
         brain = (RandomProactive(seed=a.seed) if opt.get("heuristic")
                  else _policy(folder, f"proactive_{opt['hand']}", env.obs_dim, 17))
