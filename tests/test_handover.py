@@ -58,3 +58,16 @@ def test_envs_whose_proactive_brain_never_starts_are_left_out():
     m = measure(env, lambda obs: -torch.ones(obs.shape[0], 2))  # never starts either brain
     assert np.isnan(m["dist_m"]).all() and not m["held"].any()
     assert summarize(m)["proactive_started"] == 0
+
+
+def test_command_line_errors_are_one_line_and_exit_2(tmp_path, capsys):
+    import pytest
+
+    from warp_hand.handover import main
+
+    for argv, msg in ((["--throws", "0"], "--throws must be at least 1"),
+                      (["--policies", str(tmp_path)], "no reactive policy"),
+                      (["--device", "cuda:7"], "unknown or unavailable device")):
+        with pytest.raises(SystemExit) as e:
+            main(argv)
+        assert e.value.code == 2 and msg in capsys.readouterr().err

@@ -11,7 +11,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
 - in_front: the object is on the palm side of the hand (palm-frame z > 0);
 - held: the env's held_at_end at the end of the proactive phase.
 
-    python -m warp_hand.handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic]
+    warp-hand handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic] [--device D]
+    (also python -m warp_hand.handover)
 """
 from __future__ import annotations
 
@@ -84,7 +85,7 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
 def main(argv=None) -> int:
     from .policies import load_brains
 
-    p = argparse.ArgumentParser(prog="python -m warp_hand.handover", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="warp-hand handover", description=__doc__.split("\n\n")[0])
     p.add_argument("--throws", type=int, default=256)
     p.add_argument("--hand", choices=("soft", "skeleton"), default="skeleton")
     p.add_argument("--policies", default=None, help="folder of reactive.pt and proactive_<hand>.pt (default: shipped)")
@@ -93,10 +94,18 @@ def main(argv=None) -> int:
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=5)
     a = p.parse_args(argv)
-    import warp as wp
+    if a.throws < 1:
+        p.error(f"--throws must be at least 1, not {a.throws}")
+    from .cli import _device_ok
+    from .policies import PolicyError
 
-    wp.config.log_level = wp.LOG_WARNING
-    reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
+    err = _device_ok(a.device)
+    if err:
+        p.error(err)
+    try:
+        reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
+    except PolicyError as exc:
+        p.error(str(exc))
     cfg = TimingConfig(hand=a.hand, seed=a.seed, protime_ends_episode=False, rewards=False)
     env = TimingEnv(a.throws, reactive, proactive, a.device, cfg)
     print(json.dumps(summarize(measure(env, meta))))
