@@ -138,8 +138,10 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     end_ms = np.full(n, -1)
     re_start, pro_start = np.full(n, -1), np.full(n, -1)
     obs = env.get_observations()["policy"]
-    wall0 = time.perf_counter()
-    for _ in range(env.max_episode_length):
+    wall0, ms0 = time.perf_counter(), 0
+    for tick in range(env.max_episode_length):
+        if tick == 1:  # the real-time factor leaves out the first tick (recording the CPU launches, the
+            wall0, ms0 = time.perf_counter(), rec.ms  # policies' first TorchScript calls): a one-off cost
         with torch.no_grad():
             actions = meta(obs)
         rec.begin_tick(env.reactive_env.q.cpu().numpy().copy())
@@ -169,7 +171,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
             "reactive_start_s": _seconds(re_start[i]), "proactive_start_s": _seconds(pro_start[i]),
             "first_contact_s": _seconds(rec.first_contact_ms[i]), "held_s": float(rec.contact_ms[i]) / 1000.0})
     return {"results": results, "frames": rec.arrays(), "sim_s": rec.ms / 1000.0, "wall_s": wall,
-            "real_time_factor": rec.ms / 1000.0 / max(wall, 1e-9), "env": env}
+            "real_time_factor": (rec.ms - ms0) / 1000.0 / max(wall, 1e-9), "env": env}
 
 
 def _seconds(ms) -> float | None:
