@@ -262,7 +262,8 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
                       "(their Throws lines); where those differ, the rows do not compare the hands alone."
                       if len(have) == 2 else
                       "Ours: needs both proactive_skeleton.pt and proactive_soft.pt.", ""]
-            lines += [f"- video: [videos/{v}](videos/{v})" for v in videos.get(sec, [])]
+            lines += [f"- video (both hands on the soft brain's training throws): [videos/{v}](videos/{v})"
+                      for v in videos.get(sec, [])]
             continue
         rows = {k: v for k, v in results.items() if k.startswith(sec)}
         for k, why in skipped.items():
