@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from warp_hand.cli import main
+from warp_hand.policies import shipped_dir
 from warp_hand.rotations import quat_to_matrix
 from warp_hand.scenarios import PALM_CENTRE
 
@@ -149,6 +150,7 @@ def test_caught_flag_agrees_with_the_exported_trajectory(batch):
     (["--throw-from", "0", "1.5", "-2"], "must start in front of the character"),
     (["--speed", "0"], "horizontal speed must be within"),
     (["--proactive", "trained"], "no proactive_skeleton policy"),
+    (["--meta", "trained"], "no timing policy"),
 ])
 def test_bad_input_is_one_clear_error_and_writes_nothing(policies, tmp_path, capsys, extra, message):
     out = tmp_path / "out"
@@ -180,12 +182,15 @@ def test_unwritable_output_folder(policies, tmp_path, capsys):
     assert "exists and is not a folder" in capsys.readouterr().err
 
 
-def test_readme_main_command_with_the_shipped_brains(tmp_path):
-    """README's main job (`warp-hand catch --meta heuristic`): the shipped reactive and soft-hand proactive
-    brains on one throw, CPU, writing every file."""
+def test_readme_main_command_with_the_shipped_brains(tmp_path, capsys):
+    """README's main job (`warp-hand catch`, no arguments): the shipped reactive and soft-hand proactive brains
+    on one throw, CPU, writing every file; with no timing.pt shipped, --meta auto says it uses the heuristic."""
     out = tmp_path / "catch-out"
-    assert main(["catch", "--meta", "heuristic", "--out", str(out), "--fps", "20", "--no-progress"]) == 0
+    assert main(["catch", "--out", str(out), "--fps", "20", "--no-progress"]) == 0
     assert {p.name for p in out.iterdir()} == {"frames.npz", "summary.json", "catch.glb", "catch.mp4"}
     summary = json.loads((out / "summary.json").read_text())
     assert isinstance(summary["caught"], bool) and summary["real_time_factor"] > 0
+    assert summary["meta"] == ("trained" if (shipped_dir() / "timing.pt").is_file() else "heuristic")
+    if summary["meta"] == "heuristic":
+        assert "no timing brain (timing.pt)" in capsys.readouterr().out
     assert (out / "catch.mp4").stat().st_size > 10_000

@@ -32,7 +32,9 @@ def add_parser(sub) -> None:
     c.add_argument("--seed", type=int, default=0)
     c.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
     c.add_argument("--policies", default=None, metavar="DIR", help="policy folder (default: the shipped ones)")
-    c.add_argument("--meta", default="trained", choices=["trained", "heuristic"], help="timing brain")
+    c.add_argument("--meta", default="auto", choices=["auto", "trained", "heuristic"],
+                   help="timing brain: trained (timing.pt), heuristic (the thesis's 24 cm rule), or auto (default): "
+                        "trained where timing.pt exists, else heuristic, with a note")
     c.add_argument("--proactive", default="trained", choices=["trained", "heuristic"], help="finger brain")
     c.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
     c.add_argument("--fps", type=float, default=60.0, help="frames per second sampled from the 1 kHz simulation")
@@ -65,6 +67,13 @@ def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
 
 def run_catch_cmd(a) -> int:
     throws = make_throws(a.throws, a.seed, a.shape, a.throw_from, a.speed)
+    if a.meta == "auto":
+        from .policies import has_policy
+
+        a.meta = "trained" if has_policy(a.policies, "timing") else "heuristic"
+        if a.meta == "heuristic":
+            print("catch: no timing brain (timing.pt) in the policies, so the heuristic meta brain starts the "
+                  "proactive brain at 24 cm (--meta heuristic); see TRAINING.md")
     brains = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     batch = a.throws > 1
     videos = 0 if a.no_video else (min(a.videos, a.throws) if batch else 1)

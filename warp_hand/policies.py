@@ -31,6 +31,11 @@ def policy_file(folder: str | Path | None, name: str) -> Path:
     return path
 
 
+def has_policy(folder: str | Path | None, name: str) -> bool:
+    folder = Path(folder) if folder is not None else shipped_dir()
+    return (folder / f"{name}.pt").is_file()
+
+
 def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
     from .envs.proactive import ProactiveEnv
