@@ -65,7 +65,7 @@ def render_side_by_side(path: str, envs: tuple, clips: tuple[dict, dict], titles
     for k in range(2):
         p.subplot(0, k)
         p.set_background("white")
-        scenes.append(HandScene(envs[k].sim, p, env=0, skin=False, points=False))
+        scenes.append(HandScene(envs[k].sim, p, env=0, skin=False, points=False, scalar_bar=k == 1))
         labels.append(p.add_text(" ", position=(10, 590), font_size=10, color="black"))
     # one camera for both: in front of the palm, a little to the side, framing the hand and the object's start
     first = clips[0]

@@ -42,8 +42,9 @@ class HandScene:
     """One env of a HandSim in a pyvista Plotter; call update() after stepping."""
 
     def __init__(self, sim: HandSim, plotter, env: int = 0, skin: bool = False, points: bool = True,
-                 solid_skin: bool = False):
-        """solid_skin: an opaque skin and no bones (videos: transparency is slow to render offscreen)."""
+                 solid_skin: bool = False, scalar_bar: bool = True):
+        """solid_skin: an opaque skin and no bones (videos: transparency is slow to render offscreen);
+        scalar_bar: the soft points' displacement colour bar."""
         self.sim, self.p, self.env = sim, plotter, env
         m = sim.model
         self.bone_local = []
@@ -70,7 +71,7 @@ class HandScene:
             self.muscle = _polydata(self.soft.rest, self.soft.faces)
             self.muscle["displacement [mm]"] = np.zeros(self.soft.num_points)
             plotter.add_mesh(self.muscle, scalars="displacement [mm]", cmap="plasma", clim=[0.0, 2.0],
-                             smooth_shading=True,
+                             smooth_shading=True, show_scalar_bar=scalar_bar,
                              scalar_bar_args={"title": "soft point displacement [mm]", "vertical": True,
                                               "position_x": 0.88, "position_y": 0.2, "height": 0.6})
             self.cloud = None
