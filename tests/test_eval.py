@@ -1,6 +1,8 @@
 """`warp-hand eval`: the report folder, the JSON layout, skipped configurations named with their files."""
 import json
 
+import pytest
+
 from warp_hand.cli import main
 
 
@@ -60,3 +62,18 @@ def test_both_brains_of_a_section_get_the_trained_brains_throws(tmp_path):
     lo, hi = want["speed"]
     assert len(configs) == 2 and throws == {f"{lo:g}-{hi:g} m/s from 0.16-0.24 m, within "
                                             f"{want['approach_deg']:g} deg of the palm normal"}
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--throws", "0"], "--throws must be at least 1"),
+    (["--num-envs", "0"], "--num-envs must be at least 1"),
+    (["--videos", "-1"], "--videos must be 0 or more"),
+    (["--only", "6.3,9.9"], "unknown section(s) 9.9"),
+    (["--device", "cuda:9"], "unknown or unavailable device"),
+])
+def test_bad_eval_arguments_are_one_clear_error(tmp_path, capsys, extra, message):
+    out = tmp_path / "rep"
+    with pytest.raises(SystemExit) as e:
+        main(["eval", "--out", str(out), *extra])
+    assert e.value.code == 2 and message in capsys.readouterr().err
+    assert not out.exists()
