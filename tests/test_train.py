@@ -162,3 +162,15 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
     with pytest.raises(CheckpointError, match="reactive learner"):
         train("proactive", str(tmp_path / "y"), num_envs=2, max_iterations=1, hand="skeleton",
               init=str(root / "reactive" / "latest.pt"), progress=False)
+
+
+def test_a_missing_init_or_resume_checkpoint_is_an_error_before_anything_is_written(tmp_path, capsys):
+    from warp_hand.cli import main
+
+    for flag in ("--init", "--resume"):
+        out = tmp_path / flag.strip("-")
+        with pytest.raises(SystemExit) as e:
+            main(["train", "proactive", "--hand", "skeleton", flag, str(tmp_path / "nope.pt"), "--out", str(out),
+                  "--no-progress"])
+        assert e.value.code == 2 and "not found" in capsys.readouterr().err
+        assert not out.exists()

@@ -156,6 +156,11 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             device = f"cuda:{local}"
         seed += 1000 * rank
         progress = progress and rank == 0
+    if resume and init:
+        raise ValueError("give --resume (continue a run) or --init (start a new run from its weights), not both")
+    # the checkpoints are checked before anything is written or built
+    infos = read_checkpoint(resume, learner) if resume else None
+    init_meta = read_checkpoint(init, learner)["meta"] if init else None
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):
@@ -164,12 +169,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     curriculum = ShapeCurriculum(starts=tuple(curriculum_starts)) if learner == "proactive" else None
     if curriculum is not None:
         curriculum.update(0)  # --curriculum 0,0,0: every shape from the first iteration
-    infos = None
-    if resume and init:
-        raise ValueError("give --resume (continue a run) or --init (start a new run from its weights), not both")
-    init_meta = read_checkpoint(init, learner)["meta"] if init else None  # checked before the env is built
     if resume:
-        infos = read_checkpoint(resume, learner)
         if curriculum is not None and infos["curriculum"]:
             curriculum = ShapeCurriculum.from_state(infos["curriculum"])
         hand = infos["meta"]["hand"]
