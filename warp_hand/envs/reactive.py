@@ -181,9 +181,7 @@ class ReactiveEnv(BatchedVecEnv):
     def route(self, palm: torch.Tensor):
         """The object's remaining ballistic path within the reach, as ROUTE_POINTS points (env, 5, 3),
         and the palm's distance to the whole remaining path (env,) [m]."""
-        ts = torch.linspace(0.0, 2.0, 81, device=self.device)  # the next 2 s
-        path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
-        inside = (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
+        ts, path, inside = self._flight()
         dist_route = (path - palm[:, None]).norm(dim=-1).min(dim=1).values
         self._reachable_ahead = inside.any(dim=1)
         # 5 points evenly over the reachable section (the current position where none is reachable)
@@ -230,11 +228,16 @@ class ReactiveEnv(BatchedVecEnv):
         r_pos = torch.where(~hit & (out | behind), -1.0, 0.0)
         return hit.float(), r_pos
 
-    def reachable_ahead(self) -> torch.Tensor:
-        """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
+    def _flight(self):
+        """The object's next 2 s of ballistic flight: times (81,), points (env, 81, 3) and whether each lies
+        within the reach (env, 81)."""
         ts = torch.linspace(0.0, 2.0, 81, device=self.device)
         path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
-        return ((path - self.shoulder).norm(dim=-1) <= self.cfg.reach).any(dim=1)
+        return ts, path, (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
+
+    def reachable_ahead(self) -> torch.Tensor:
+        """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
+        return self._flight()[2].any(dim=1)
 
     def _palm_hit(self) -> torch.Tensor:
         """The object overlaps the palm plate: its distance to the plate is below its bounding radius
