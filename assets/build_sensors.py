@@ -4,9 +4,10 @@
 
 Each sensor is a sphere bound to a bone: centre on the bone's surface at a fraction `t` of its
 length, on the palm side (bone frame +z, the side a finger flexes toward) for the 28 inside
-sensors, on the back (-z) and outer side (-x) of the thumb for the 7 outside ones. The radius
-reaches through the soft layer (its pads and lumbricales rise 2 mm over the bones), so a sensor
-fires for an object touching either hand.
+sensors, on the back (-z) and outer side (-x) of the thumb for the 7 outside ones. The radius (6 mm)
+is the reach beyond the surface. On the soft hand the model raises each sensor along its normal onto
+the soft layer's rest surface (`SensorSpec.on_soft_layer` in warp_hand/model.py): the layer is up to
+13 mm thick over the palm, and sensors left on the bones missed an object lying in the soft palm.
 """
 from __future__ import annotations
 

@@ -60,3 +60,33 @@ def test_each_sensor_fires_exactly_when_the_object_overlaps_it():
         for e in range(n):
             g = np.bincount(sensors.group[touch[e] > 0], minlength=3)
             assert np.array_equal(counts[e], g)
+
+
+def test_an_object_lying_in_the_palm_touches_inside_sensors_on_both_hands():
+    """A cube set on the open palm-up hand and left to rest for 0.2 s touches inside sensors of the skeleton
+    and of the soft hand alike. (With the sensors on the bones, the soft layer held it 8.8 mm up, beyond their
+    6 mm reach, and it touched none: the soft hand's sensors sit on the layer's rest surface now.)"""
+    from warp_hand.scenarios import press_start, settle_hand
+
+    touched = {}
+    for hand in ("skeleton", "soft"):
+        model = HandBuilder(hand).finalize(1, "cpu")
+        model.set_object_shapes(np.array([1]))  # the cube
+        sim = HandSim(model, substeps=20)
+        settled = settle_hand(sim)
+        press_start(sim, settled if model.num_points else None)
+        for _ in range(10):
+            sim.step()
+        touched[hand] = int(sim.derived.touch_count.numpy()[0, :2].sum())
+    assert touched["skeleton"] >= 3 and touched["soft"] >= 3, touched
+
+
+def test_soft_hand_sensors_are_raised_onto_the_layer_along_their_normals():
+    skeleton, soft = HandBuilder("skeleton").sensors, HandBuilder("soft").sensors
+    lift = soft.pos - skeleton.pos
+    out = skeleton.pos * np.array([1.0, 0.0, 1.0])
+    out /= np.linalg.norm(out, axis=1, keepdims=True)
+    height = (lift * out).sum(1)
+    assert np.allclose(lift, height[:, None] * out, atol=1e-9)  # along the outward normal only
+    assert height.min() >= 0.0 and (height[:8] > 0.006).all()  # the palm's 8 lie under 8-13 mm of layer
+    assert height.max() < 0.02

@@ -6,8 +6,10 @@ the inside sensors that touch it, and its height, for the skeleton and the soft 
 Then, per inside sensor, the soft layer's height over it in the rest pose: the highest rest point (plus its
 radius) within 8 mm of the sensor's outward normal line, against the sensors' 6 mm reach.
 
-Found 2026-12-15 (TRAINING.md): on the soft hand a resting cube, capsule or prism touches no inside sensor (the
-skeleton: 5-8), as it rests 8.8 mm higher on the palm's soft layer and the sensors reach 6 mm beyond the bones.
+Found 2026-12-15 (TRAINING.md): with the sensors on the bones, on the soft hand a resting cube, capsule or prism
+touched no inside sensor (the skeleton: 5-8), as it rests 8.8 mm higher on the palm's soft layer and the sensors
+reach 6 mm; 14 of the 28 inside sensors lay under more layer than that. Since then the soft hand's sensors sit on
+the layer (SensorSpec.on_soft_layer): this prints 4-8 touches for every shape, and layer heights near 0.
 """
 import numpy as np
 import warp as wp

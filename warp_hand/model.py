@@ -227,6 +227,29 @@ class SensorSpec:
             raise ValueError(f"sensors.json names an unknown bone or group: {exc}") from exc
         return cls(bone, np.array([s["pos"] for s in doc["sensors"]], dtype=float), group, float(doc["radius"]))
 
+    def on_soft_layer(self, spec: HandSpec, soft: SoftSpec, point_radius: float) -> SensorSpec:
+        """The sensors raised along their outward normals onto the soft layer's rest surface, so that they reach
+        as far beyond the soft hand's surface as beyond the skeleton's bones: by the height of the highest rest
+        point (plus its radius) within 8 mm of the sensor's normal line (0 where no point lies over it). Over
+        the palm the layer is 8-13 mm thick, beyond the 6 mm reach: an object lying in the soft palm touched no
+        inside sensor (tools/rest_on_palm.py)."""
+        from .rotations import quat_to_matrix
+
+        P, Q = host_fk(spec)
+        R = np.stack([quat_to_matrix(q) for q in Q])
+        pos = self.pos.copy()
+        for s in range(self.num_sensors):
+            b = self.bone[s]
+            out = np.array([pos[s][0], 0.0, pos[s][2]])
+            out /= np.linalg.norm(out)  # bone frame: from the bone's axis through the sensor
+            c, n = P[b] + R[b] @ pos[s], R[b] @ out
+            d = soft.rest - c
+            along = d @ n
+            near = (np.linalg.norm(d - along[:, None] * n, axis=1) < 0.008) & (along > -0.003)
+            if near.any():
+                pos[s] = pos[s] + out * max(float(along[near].max()) + point_radius, 0.0)
+        return SensorSpec(self.bone.copy(), pos, self.group.copy(), self.radius)
+
 
 PD_MODES = {"explicit": 0, "implicit_damping": 1, "implicit": 2}
 
@@ -378,6 +401,8 @@ class HandBuilder:
         self.objects = ObjectTable.load(objects)
         self.soft = SoftSpec.load(self.spec) if hand == "soft" else None
         self.sensors = SensorSpec.load(self.spec)
+        if self.soft is not None:
+            self.sensors = self.sensors.on_soft_layer(self.spec, self.soft, self.params.point_radius)
 
     def finalize(self, num_envs: int, device=None) -> HandModel:
         return HandModel(self.spec, self.params, self.objects, num_envs, wp.get_device(device), self.soft,
