@@ -9,7 +9,7 @@ radius) within 8 mm of the sensor's outward normal line, against the sensors' 6 
 Found 2026-12-15 (TRAINING.md): with the sensors on the bones, on the soft hand a resting cube, capsule or prism
 touched no inside sensor (the skeleton: 5-8), as it rests 8.8 mm higher on the palm's soft layer and the sensors
 reach 6 mm; 14 of the 28 inside sensors lay under more layer than that. Since then the soft hand's sensors sit on
-the layer (SensorSpec.on_soft_layer): this prints 4-8 touches for every shape, and layer heights near 0.
+the layer (SensorSpec.on_soft_layer): this prints 4-8 touches for every shape.
 """
 import numpy as np
 import warp as wp
@@ -39,28 +39,16 @@ def main() -> None:
 
 
 def layer_over_sensors() -> None:
-    from warp_hand.model import host_fk
-    from warp_hand.rotations import quat_to_matrix
+    from warp_hand.model import SensorSpec
 
-    m = HandBuilder("soft").finalize(1, "cpu")
-    P, Q = host_fk(m.spec)
-    R = np.stack([quat_to_matrix(q) for q in Q])
-    rest, bones, pos = m.soft.rest, m.sensors.bone, np.asarray(m.sensors.pos)
-    heights = []
-    for s in range(len(bones)):
-        b = bones[s]
-        c = P[b] + R[b] @ pos[s]
-        n = c - (P[b] + R[b] @ np.array([0.0, pos[s][1], 0.0]))
-        n /= np.linalg.norm(n)
-        d = rest - c
-        along = d @ n
-        near = (np.linalg.norm(d - along[:, None] * n, axis=1) < 0.008) & (along > -0.003)
-        heights.append(float(along[near].max() + m.params.point_radius) if near.any() else 0.0)
-    h = np.array(heights[:28]) * 1e3  # the 28 inside sensors come first
-    names = [m.spec.bone_names[b] for b in bones[:28]]
-    print("soft layer over each inside sensor [mm]:", ", ".join(f"{n} {x:.1f}" for n, x in zip(names, h)))
-    print(f"reach {m.sensors.radius * 1e3:.1f} mm; {int((h > m.sensors.radius * 1e3).sum())} of 28 inside sensors "
-          f"lie under more layer than they reach through (median layer {np.median(h):.1f} mm)")
+    b = HandBuilder("soft")
+    on_bones = SensorSpec.load(b.spec)  # where assets/sensors.json puts them, before on_soft_layer
+    h = on_bones.layer_heights(b.spec, b.soft, b.params.point_radius)[:28] * 1e3  # the 28 inside sensors first
+    names = [b.spec.bone_names[k] for k in on_bones.bone[:28]]
+    print("soft layer over each inside sensor on its bone [mm]:", ", ".join(f"{n} {x:.1f}" for n, x in zip(names, h)))
+    print(f"reach {on_bones.radius * 1e3:.1f} mm; {int((h > on_bones.radius * 1e3).sum())} of 28 inside sensors on "
+          f"the bones would lie under more layer than they reach through (median layer {np.median(h):.1f} mm); the "
+          f"soft hand raises them onto the layer (SensorSpec.on_soft_layer)")
 
 
 if __name__ == "__main__":

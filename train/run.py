@@ -83,6 +83,13 @@ def read_checkpoint(path: str, learner: str) -> dict:
     return infos
 
 
+def _check_fits(what: str, meta: dict, env) -> None:
+    """A checkpoint's networks fit the env: the same observation and action sizes."""
+    if meta["obs_dim"] != env.obs_dim or meta["num_actions"] != env.num_actions:
+        raise CheckpointError(f"{what} has {meta['obs_dim']} observations and {meta['num_actions']} actions; "
+                              f"this env has {env.obs_dim} and {env.num_actions}")
+
+
 def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
     """A TorchScript policy file, checked to map (obs_dim,) to (num_actions,)."""
     try:
@@ -180,16 +187,10 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     runner = Runner(env, cfg.rsl_rl(), log_dir=str(out_dir), device=torch_device)
     runner.meta, runner.curriculum = meta, curriculum
     if resume:
-        if infos["meta"]["obs_dim"] != env.obs_dim or infos["meta"]["num_actions"] != env.num_actions:
-            raise CheckpointError(f"checkpoint {resume!r} has {infos['meta']['obs_dim']} observations and "
-                                  f"{infos['meta']['num_actions']} actions; this env has {env.obs_dim} and "
-                                  f"{env.num_actions}")
+        _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
     if init:  # a new run (iteration 0, fresh optimizer and curriculum) from another run's networks
-        if init_meta["obs_dim"] != env.obs_dim or init_meta["num_actions"] != env.num_actions:
-            raise CheckpointError(f"--init {init!r} has {init_meta['obs_dim']} observations and "
-                                  f"{init_meta['num_actions']} actions; this env has {env.obs_dim} and "
-                                  f"{env.num_actions}")
+        _check_fits(f"--init {init!r}", init_meta, env)
         runner.load(init, load_cfg={"actor": True, "critic": True}, map_location=torch_device)
         meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"]}
     start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1

@@ -32,6 +32,12 @@ class Throw:
                 "target_m": [round(float(x), 4) for x in self.target], "horizontal_speed_m_s": self.speed}
 
 
+def catching_config(**given) -> TimingConfig:
+    """The timing environment as a catch runs it: a start outside the 16-24 cm window does not end the throw,
+    and only the terms that end an episode are computed (TimingConfig's protime_ends_episode, rewards)."""
+    return TimingConfig(**{"protime_ends_episode": False, "rewards": False, **given})
+
+
 class ThrowError(ValueError):
     pass
 
@@ -123,8 +129,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     `record` envs. An env's episode ends as the timing environment ends it (caught = an inside sensor
     touches the object when the proactive phase ends); frames go on until every env has ended."""
     n = len(throws)
-    cfg = TimingConfig(hand=hand, seed=seed, max_s=max_s, protime_ends_episode=False, rewards=False)
-    env = TimingEnv(n, reactive, proactive, device, cfg)
+    env = TimingEnv(n, reactive, proactive, device, catching_config(hand=hand, seed=seed, max_s=max_s))
     env.auto_reset = False
     t = lambda x, dt=torch.float32: torch.as_tensor(np.asarray(x), dtype=dt)  # noqa: E731
     env.set_throws(t([th.shape for th in throws], torch.long), t([th.start for th in throws]),

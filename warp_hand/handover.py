@@ -22,7 +22,7 @@ import json
 import numpy as np
 import torch
 
-from .envs.timing import TimingConfig, TimingEnv
+from .envs.timing import TimingEnv
 
 FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "in_front", "held")
 
@@ -83,6 +83,7 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
 
 
 def main(argv=None) -> int:
+    from .catching import catching_config
     from .policies import load_brains
 
     p = argparse.ArgumentParser(prog="warp-hand handover", description=__doc__.split("\n\n")[0])
@@ -106,8 +107,7 @@ def main(argv=None) -> int:
         reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     except PolicyError as exc:
         p.error(str(exc))
-    cfg = TimingConfig(hand=a.hand, seed=a.seed, protime_ends_episode=False, rewards=False)
-    env = TimingEnv(a.throws, reactive, proactive, a.device, cfg)
+    env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(hand=a.hand, seed=a.seed))
     print(json.dumps(summarize(measure(env, meta))))
     return 0
 

@@ -227,28 +227,38 @@ class SensorSpec:
             raise ValueError(f"sensors.json names an unknown bone or group: {exc}") from exc
         return cls(bone, np.array([s["pos"] for s in doc["sensors"]], dtype=float), group, float(doc["radius"]))
 
-    def on_soft_layer(self, spec: HandSpec, soft: SoftSpec, point_radius: float) -> SensorSpec:
-        """The sensors raised along their outward normals onto the soft layer's rest surface, so that they reach
-        as far beyond the soft hand's surface as beyond the skeleton's bones: by the height of the highest rest
-        point (plus its radius) within 8 mm of the sensor's normal line (0 where no point lies over it). Over
-        the palm the layer is 8-13 mm thick, beyond the 6 mm reach: an object lying in the soft palm touched no
-        inside sensor (tools/rest_on_palm.py)."""
+    def outward(self) -> np.ndarray:
+        """(sensors, 3) unit directions in the bone frames from each bone's axis through its sensor."""
+        out = self.pos * np.array([1.0, 0.0, 1.0])
+        return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+    def layer_heights(self, spec: HandSpec, soft: SoftSpec, point_radius: float) -> np.ndarray:
+        """(sensors,) [m] how far the soft layer's rest surface lies out along each sensor's normal: the highest
+        rest point (plus its radius) within 8 mm of the normal line through the sensor, 0 where none is."""
         from .rotations import quat_to_matrix
 
         P, Q = host_fk(spec)
         R = np.stack([quat_to_matrix(q) for q in Q])
-        pos = self.pos.copy()
+        out = self.outward()
+        h = np.zeros(self.num_sensors)
         for s in range(self.num_sensors):
             b = self.bone[s]
-            out = np.array([pos[s][0], 0.0, pos[s][2]])
-            out /= np.linalg.norm(out)  # bone frame: from the bone's axis through the sensor
-            c, n = P[b] + R[b] @ pos[s], R[b] @ out
+            c, n = P[b] + R[b] @ self.pos[s], R[b] @ out[s]
             d = soft.rest - c
             along = d @ n
             near = (np.linalg.norm(d - along[:, None] * n, axis=1) < 0.008) & (along > -0.003)
             if near.any():
-                pos[s] = pos[s] + out * max(float(along[near].max()) + point_radius, 0.0)
-        return SensorSpec(self.bone.copy(), pos, self.group.copy(), self.radius)
+                h[s] = float(along[near].max()) + point_radius
+        return h
+
+    def on_soft_layer(self, spec: HandSpec, soft: SoftSpec, point_radius: float) -> SensorSpec:
+        """The sensors raised along their outward normals onto the soft layer's rest surface (layer_heights),
+        so that they reach as far beyond the soft hand's surface as beyond the skeleton's bones. Over the palm
+        the layer is 8-13 mm thick, beyond the 6 mm reach: an object lying in the soft palm touched no inside
+        sensor (tools/rest_on_palm.py)."""
+        lift = np.maximum(self.layer_heights(spec, soft, point_radius), 0.0)
+        return SensorSpec(self.bone.copy(), self.pos + self.outward() * lift[:, None], self.group.copy(),
+                          self.radius)
 
 
 PD_MODES = {"explicit": 0, "implicit_damping": 1, "implicit": 2}

@@ -20,9 +20,13 @@ def shipped_dir() -> Path:
     return Path(str(resources.files("warp_hand.assets") / "policies"))
 
 
+def _path(folder: str | Path | None, name: str) -> Path:
+    return (Path(folder) if folder is not None else shipped_dir()) / f"{name}.pt"
+
+
 def policy_file(folder: str | Path | None, name: str) -> Path:
-    folder = Path(folder) if folder is not None else shipped_dir()
-    path = folder / f"{name}.pt"
+    path = _path(folder, name)
+    folder = path.parent
     if not path.is_file():
         where = "the shipped policies (assets/policies/)" if folder == shipped_dir() else f"--policies {folder}"
         raise PolicyError(f"no {name} policy in {where}: {path} is missing; train it (`warp-hand train "
@@ -32,8 +36,7 @@ def policy_file(folder: str | Path | None, name: str) -> Path:
 
 
 def has_policy(folder: str | Path | None, name: str) -> bool:
-    folder = Path(folder) if folder is not None else shipped_dir()
-    return (folder / f"{name}.pt").is_file()
+    return _path(folder, name).is_file()
 
 
 def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):

@@ -24,8 +24,7 @@ def record_episode(env, policy, fps: float = 50.0) -> dict[str, np.ndarray]:
         count[0] += 1
         if count[0] % every:
             return
-        sim.kinematics(s)  # (the next substep recomputes them from its own state first)
-        sim._sensors(s)
+        sim.sense(s)  # bones and touch of this state (the next substep recomputes them from its own state first)
         frames["P"].append(sim.derived.body_pos.numpy()[0].copy())
         frames["R"].append(np.stack([quat_to_matrix(q) for q in sim.derived.body_rot.numpy()[0]]))
         if env.model.num_points:
