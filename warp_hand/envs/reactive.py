@@ -210,17 +210,15 @@ class ReactiveEnv(BatchedVecEnv):
         angle = torch.rad2deg(torch.acos((v * normal).sum(1).clamp(-1.0, 1.0)))
         r_forward = (torch.exp(3.0 * angle / 180.0) - 1.0) / e3
         self.last_angle = angle  # [deg] between the object's velocity and the palm normal (180: head-on)
-        r_hit, r_pos = self._terminal()
+        r_hit, r_pos = self._terminal(self._reachable_ahead)  # (route() just found it)
         return torch.stack([r_disp, r_route, r_forward, r_hit, r_pos], 1)
 
-    def _terminal(self, reachable_ahead: torch.Tensor | None = None):
+    def _terminal(self, reachable_ahead: torch.Tensor):
         """(r_hit, r_pos) of the current state: the palm hit (+1), and -1 for an object out of reach (beyond
         the reach with no reachable point left on its path - a lob rising toward the character moves away
         from the shoulder at first but still comes into reach - or below it) or behind the shoulder.
-        reachable_ahead: the route's (route() leaves it in self._reachable_ahead)."""
+        reachable_ahead: (env,) whether a point of the remaining path lies within the reach."""
         c = self.cfg
-        if reachable_ahead is None:
-            reachable_ahead = self._reachable_ahead
         hit = self._palm_hit()
         rel = self.obj_pos - self.shoulder
         out = ((rel.norm(dim=1) > c.reach) & ~reachable_ahead) | (self.obj_pos[:, 1] < self.shoulder[1] - c.reach)

@@ -79,6 +79,7 @@ class TimingEnv(BatchedVecEnv):
         self.reactive, self.proactive = reactive, proactive
         # the proactive environment's action table and observations, on this env's sim
         self._pro_actions = ActionTable(self.model)
+        self._pro_cfg = ProactiveConfig()  # the proactive environment's action strength and reward settings
         self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
@@ -138,7 +139,7 @@ class TimingEnv(BatchedVecEnv):
             with torch.no_grad():
                 pa = self.proactive(wp.to_torch(self._pro_obs)).clamp(-1, 1) * decide[:, None]
             wp.to_torch(self._pro_act).copy_(pa)
-            self._pro_actions.apply(self._pro_act, sim.control.q_target, ProactiveConfig().action_strength_deg)
+            self._pro_actions.apply(self._pro_act, sim.control.q_target, self._pro_cfg.action_strength_deg)
         self.pro_timer = torch.where(decide, torch.zeros_like(self.pro_timer), self.pro_timer) + self.tick
         self.pro_time += self.tick * self.pro_on
         sim.step()
@@ -151,7 +152,7 @@ class TimingEnv(BatchedVecEnv):
             w = re.cfg.weights
             r_re = (w[0] * re_terms[:, 0] + w[1] * re_terms[:, 1] + w[2] * re_terms[:, 2]) * self.re_on
             pro_terms = self._pro_rewards()
-            pw = ProactiveConfig().weights
+            pw = self._pro_cfg.weights
             r_pro = (pw[0] * pro_terms[:, 0] + pw[1] * pro_terms[:, 1] + pw[2] * pro_terms[:, 2]) * self.pro_on
         else:
             r_hit, r_pos = re._terminal(re.reachable_ahead())
@@ -192,7 +193,7 @@ class TimingEnv(BatchedVecEnv):
                           s.obj_rot, s.obj_vel, s.obj_omega], outputs=[self._pro_obs], device=m.device)
 
     def _pro_rewards(self) -> torch.Tensor:
-        s, dv, pc = self.sim.state, self.sim.derived, ProactiveConfig()
+        s, dv, pc = self.sim.state, self.sim.derived, self._pro_cfg
         wp.launch(proactive_rewards, dim=self.num_envs,
                   inputs=[wp.vec3(*PALM_CENTRE), 1e9, 1 << 30, pc.drop_penalty, *pc.weights, s.wrist_pos, s.wrist_rot,
                           s.obj_pos, dv.touch_count, wp.zeros(self.num_envs, dtype=int, device=self.model.device)],
