@@ -150,11 +150,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{row['device']:>7} {label}: {row['env_substeps_per_s']:12.0f} env-substeps/s "
               f"({row['real_time_factor_per_env']:.2f}x real time per env), {row['bytes_per_env']} B/env", flush=True)
     if a.json:
-        with open(a.json + ".part", "w") as f:
-            json.dump(rows, f, indent=1)
-        import os
+        from warp_hand.output_dir import write_text_atomic
 
-        os.replace(a.json + ".part", a.json)
+        write_text_atomic(a.json, json.dumps(rows, indent=1))
     return 0
 
 

@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 import torch
 
 from warp_hand.model import HandBuilder
@@ -122,3 +123,29 @@ def test_random_actions_in_the_three_environments_stay_finite():
         assert ends >= env.num_envs, f"{type(env).__name__}: only {ends} episodes ended"
         if hasattr(env, "sim"):
             assert np.linalg.norm(env.sim.state.obj_vel.numpy(), axis=1).max() < 15.0
+
+
+def test_longrun_counts_episodes_and_reports_an_injected_fault():
+    """warp-hand longrun's counter: a clean short run is ok; a NaN put into one env's object is found by the
+    environment's check, counted as a non-finite reset, and makes the run not ok."""
+    import warp as wp
+
+    from warp_hand.longrun import make, run
+
+    env = make("proactive", 8, "cpu", "skeleton", seed=4)
+    clean = run(env, episodes=16, energy_every=5)
+    assert clean["ok"] and clean["episodes"] >= 16 and clean["nonfinite_resets"] == 0
+    assert clean["energy_samples"] > 0 and 0.0 < clean["energy_p50"] <= clean["energy_max"]
+    vel = env.sim.state.obj_vel.numpy()
+    vel[3] = np.nan
+    env.sim.state.obj_vel.assign(wp.array(vel, dtype=wp.vec3, device="cpu"))
+    faulty = run(env, episodes=1, energy_every=1000)
+    assert faulty["nonfinite_resets"] >= 1 and faulty["nonfinite_outputs"] == 0 and not faulty["ok"]
+
+
+def test_longrun_cli_rejects_unknown_environments(capsys):
+    from warp_hand.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["longrun", "--envs", "reactive,juggling"])
+    assert exc.value.code == 2 and "juggling" in capsys.readouterr().err

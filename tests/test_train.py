@@ -174,3 +174,40 @@ def test_a_missing_init_or_resume_checkpoint_is_an_error_before_anything_is_writ
                   "--no-progress"])
         assert e.value.code == 2 and "not found" in capsys.readouterr().err
         assert not out.exists()
+
+
+def test_max_noise_std_caps_the_exploration_noise_of_an_init_run(trained, tmp_path, monkeypatch):
+    """A checkpoint whose learned std grew to 2 (as the soft proactive GPU run's did, to 1.4-1.9), continued
+    with max_noise_std 0.05: the actions the environment gets in the first rollout lie within a few 0.05 of
+    the source network's mean action (without the cap they scatter by about 2)."""
+    from warp_hand.envs.proactive import ProactiveEnv
+
+    root, _ = trained
+    ck = torch.load(str(root / "proactive" / "latest.pt"), weights_only=False)
+    ck["actor_state_dict"]["distribution.std_param"].fill_(2.0)
+    src = tmp_path / "wide.pt"
+    torch.save(ck, str(src))
+    mean_policy = torch.jit.load(str(root / "proactive" / "policy.pt"))
+    seen = []
+    step = ProactiveEnv.step
+
+    def recording_step(self, actions):
+        seen.append((self.get_observations()["policy"].clone(), actions.clone()))
+        return step(self, actions)
+
+    monkeypatch.setattr(ProactiveEnv, "step", recording_step)
+    residual = {}
+    for cap in (0.05, 0.0):
+        cfg = tmp_path / f"cap{cap}.json"
+        cfg.write_text(json.dumps({"max_noise_std": cap}))
+        seen.clear()
+        train("proactive", str(tmp_path / f"run{cap}"), num_envs=4, max_iterations=1, hand="skeleton", init=str(src),
+              config=str(cfg), curriculum_starts=(0, 0, 0), progress=False)
+        obs, act = map(torch.cat, zip(*seen[:24]))  # the first rollout, before any update
+        with torch.no_grad():
+            residual[cap] = float((act - mean_policy(obs)).std())
+    assert residual[0.05] < 0.15 and residual[0.0] > 1.0, residual
+    with pytest.raises(ValueError, match="max_noise_std"):
+        bad = tmp_path / "bad.json"
+        bad.write_text(json.dumps({"max_noise_std": -1.0}))
+        load_overrides(default_config("proactive"), str(bad))

@@ -25,6 +25,11 @@ class PPOConfig:
     obs_normalization: bool = True
     init_noise_std: float = 1.0
     """Initial standard deviation of the Gaussian actions (rsl-rl's init_std)."""
+    max_noise_std: float = 0.0
+    """> 0: the Gaussian's standard deviation is clamped to at most this (rsl-rl's std_range), also when
+    --init or --resume brings a larger one; 0: no cap. For the proactive brain, whose add-absolute actions
+    turn any noise into closing (E|N(0, s)| x 60 degrees per decision), a learned std that grows with the
+    entropy bonus makes the training episodes fists (TRAINING.md)."""
     num_steps_per_env: int = 24
     """Rollout length per env and iteration (ours: Table 6.1's buffer sizes are for one CPU env)."""
     num_mini_batches: int = 4
@@ -48,10 +53,16 @@ class PPOConfig:
                           "gamma": self.gamma, "lam": self.lam, "entropy_coef": self.entropy_coef,
                           "learning_rate": self.learning_rate, "max_grad_norm": self.max_grad_norm,
                           "schedule": self.schedule},
-            "actor": {**copy.deepcopy(mlp), "distribution_cfg": {"class_name": "GaussianDistribution",
-                                                                   "init_std": self.init_noise_std}},
+            "actor": {**copy.deepcopy(mlp), "distribution_cfg": self._distribution()},
             "critic": copy.deepcopy(mlp),
         }
+
+
+    def _distribution(self) -> dict:
+        cfg = {"class_name": "GaussianDistribution", "init_std": self.init_noise_std}
+        if self.max_noise_std > 0.0:
+            cfg["std_range"] = (1e-6, self.max_noise_std)
+        return cfg
 
 
 def default_config(learner: str) -> PPOConfig:
@@ -92,4 +103,6 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
         if not isinstance(value, want) or (want is int and isinstance(value, bool)):
             raise ValueError(f"config file {path!r}: {key} must be {want.__name__}, not {value!r}")
         values[key] = value
+    if values["max_noise_std"] < 0.0:
+        raise ValueError(f"config file {path!r}: max_noise_std must be >= 0 (0: no cap), not {values['max_noise_std']}")
     return PPOConfig(**values)

@@ -40,12 +40,18 @@ def main(argv: list[str] | None = None) -> int:
 
     add_train(sub)
     sub.add_parser("bench", help="benchmark the simulator (see `warp-hand bench --help`)", add_help=False)
+    sub.add_parser("longrun", help="random actions for many episodes in each environment: faults and energy (see "
+                                   "`warp-hand longrun --help`)", add_help=False)
     sub.add_parser("handover", help="what the proactive brain gets in the whole pipeline (see `warp-hand handover "
                                     "--help`)", add_help=False)
     if argv and argv[0] == "bench":
         from warp_hand.kernels.bench import main as bench_main
 
         return bench_main(argv[1:])
+    if argv and argv[0] == "longrun":
+        from .longrun import main as longrun_main
+
+        return longrun_main(argv[1:])
     if argv and argv[0] == "handover":
         from .handover import main as handover_main
 

@@ -37,3 +37,24 @@ def staged_output(out: str):
             os.replace(p, out_dir / p.name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def check_writable_file(path: str) -> str | None:
+    """Why a result file cannot be written at `path`, or None (its folder must exist and be writable)."""
+    p = Path(path)
+    if p.is_dir():
+        return f"{path!r} is a folder"
+    parent = p.resolve().parent
+    if not parent.is_dir():
+        return f"the folder of {path!r} does not exist"
+    if not os.access(parent, os.W_OK):
+        return f"{path!r} is not writable"
+    return None
+
+
+def write_text_atomic(path: str, text: str) -> None:
+    """Write `text` to `path` through a temporary file beside it and a rename: never half a file."""
+    tmp = f"{path}.part"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
