@@ -1,7 +1,8 @@
 """Long runs of random actions (issue 9): many episodes in each environment, faults counted, energy watched.
 
-Every env draws uniform random actions in [-1, 1] at every decision (never zero actions) and resets itself
-when its episode ends, until at least --episodes episodes have ended in each environment. Counted:
+Every env draws uniform random actions in [-1, 1] at every decision (never zero actions; in the timing
+environment the frozen arm and finger brains act at random too, and a start outside 16-24 cm does not end
+the throw) and resets itself when its episode ends, until at least --episodes episodes have ended in each environment. Counted:
 - nonfinite_resets: envs the step found holding NaN or inf and reset (the environments' own check);
 - nonfinite_outputs: observations or rewards handed to the learner that were not finite (must stay 0);
 - object_speed_max: the fastest object seen at any step [m/s] (throws are at most 7.5 m/s; a blow-up shows);
@@ -47,7 +48,10 @@ def make(name: str, num_envs: int, device: str, hand: str, seed: int):
             gen[obs.device] = torch.Generator(device=obs.device).manual_seed(seed + 1)
         return _uniform(gen[obs.device], obs.shape[0], 7, obs.device)
 
-    return TimingEnv(num_envs, reactive, RandomProactive(seed=seed + 2), device, TimingConfig(hand=hand, seed=seed))
+    # a random start is nearly always outside 16-24 cm, which would end the episode at once (r_protime); as in
+    # `warp-hand catch` the throw goes on, so that random arm and finger actions meet the object
+    cfg = TimingConfig(hand=hand, seed=seed, protime_ends_episode=False)
+    return TimingEnv(num_envs, reactive, RandomProactive(seed=seed + 2), device, cfg)
 
 
 def run(env, episodes: int, seed: int = 0, energy_every: int = 25, progress=None) -> dict:
