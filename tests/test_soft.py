@@ -188,3 +188,25 @@ def test_skeleton_hand_is_the_same_code_path_without_points():
     with pytest.raises(ValueError):
         HandBuilder("jelly")
     wp.synchronize()
+
+
+def test_energy_after_a_reset_counts_the_springs_of_the_new_pose():
+    """HandSim.energy's spring term uses rest positions skinned on the current bones: an env reset to another
+    wrist pose (points put at rest there) has the energy of a fresh model reset to that pose, not the spring
+    energy of the distance to the old pose's rest positions (hundreds of J; issue 9's long run saw 266 J)."""
+    away = np.array([0.0, 0.0, 0.0, 1.0])  # fingers up, palm facing +z: 90 degrees from PALM_UP
+    obj_far = WRIST + np.array([0.0, 0.0, 1.0])
+
+    def fresh_energy():
+        model = HandBuilder("soft").finalize(1, "cpu")
+        sim = HandSim(model, substeps=1)
+        reset_all(sim, np.zeros(model.num_links), WRIST + 0.3, away, obj_far, np.zeros(3))
+        return sim.energy()[0]
+
+    model = HandBuilder("soft").finalize(1, "cpu")
+    sim = HandSim(model, substeps=5)
+    reset_all(sim, np.zeros(model.num_links), WRIST, PALM_UP, obj_far, np.zeros(3))
+    for _ in range(4):
+        sim.step()
+    reset_all(sim, np.zeros(model.num_links), WRIST + 0.3, away, obj_far, np.zeros(3))
+    assert sim.energy()[0] == pytest.approx(fresh_energy(), abs=1e-4)

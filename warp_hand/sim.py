@@ -321,8 +321,14 @@ class HandSim:
             e_obj[i] += 0.5 * ow[i] @ I_w @ ow[i]
         if m.num_points:
             pm = m.params.point_mass
-            x, v, rest = s.soft_pos.numpy(), s.soft_vel.numpy(), self.derived.soft_rest.numpy()
+            x, v = s.soft_pos.numpy(), s.soft_vel.numpy()
+            # spring energy toward the rest positions skinned on the bones of this state (soft_reset's skinning
+            # into scratch arrays; derived.soft_rest holds the last substep's, stale in an env reset since)
+            rest, scratch = wp.empty_like(s.soft_pos), wp.empty_like(s.soft_vel)
+            wp.launch(soft_reset, dim=(m.num_envs, m.num_points),
+                      inputs=[wp.ones(m.num_envs, dtype=int, device=m.device), m.point_bone0, m.point_bone1,
+                              m.point_weight1, m.point_local0, m.point_local1, d.body_pos, d.body_rot],
+                      outputs=[rest, scratch], device=m.device)
             e_hand += (0.5 * pm * (v**2).sum(-1) - pm * (x @ g)).sum(-1)
-            # spring energy toward the rest positions skinned in the last substep
-            e_hand += 0.5 * m.params.soft_kp * ((x - rest) ** 2).sum(-1).sum(-1)
+            e_hand += 0.5 * m.params.soft_kp * ((x - rest.numpy()) ** 2).sum(-1).sum(-1)
         return e_hand + e_obj
