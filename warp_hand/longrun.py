@@ -2,13 +2,15 @@
 
 Every env draws uniform random actions in [-1, 1] at every decision (never zero actions; in the timing
 environment the frozen arm and finger brains act at random too, and a start outside 16-24 cm does not end
-the throw) and resets itself when its episode ends, until at least --episodes episodes have ended in each environment. Counted:
+the throw) and resets itself when its episode ends, until at least --episodes episodes have ended in each
+environment. Counted:
 - nonfinite_resets: envs the step found holding NaN or inf and reset (the environments' own check);
 - nonfinite_outputs: observations or rewards handed to the learner that were not finite (must stay 0);
-- object_speed_max: the fastest object seen at any step [m/s] (throws are at most 7.5 m/s; a blow-up shows);
+- object_speed_max: the fastest object seen at any step [m/s] (thrown below 7.5 m/s, it falls to about 9
+  after a miss; above 15 counts as a fault);
 - energy_max / energy_p50: kinetic + gravitational + soft-spring energy of the hand and object [J], sampled
-  every --energy-every steps over all envs (HandSim.energy), bounded if the maximum stays within a few times
-  the median (an unstable integrator grows without bound).
+  every --energy-every steps over all envs (HandSim.energy); a maximum above 3 times the median counts as a
+  fault (an unstable integrator grows without bound).
 
     warp-hand longrun [--episodes 10000] [--envs reactive,proactive,timing] [--num-envs 4096] [--hand soft]
                       [--device cuda] [--json FILE] [--seed 0]
