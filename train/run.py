@@ -237,6 +237,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         if torch.distributed.is_initialized():
             torch.distributed.barrier()
         if rank != 0:  # rank 0 saves and exports
+            _leave_process_group()
             return {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
                     "env_steps": steps_per_it * done_its * size, "wall_s": wall, "rank": rank}
     runner.save(str(out_dir / f"model_{runner.current_learning_iteration}.pt"))
@@ -247,4 +248,15 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     tmp = out_dir / "policy.json.part"
     tmp.write_text(json.dumps(summary, indent=1))
     os.replace(tmp, out_dir / "policy.json")
+    if size > 1:
+        _leave_process_group()
     return summary
+
+
+def _leave_process_group() -> None:
+    """Every rank waits for rank 0's files, then leaves the group: a gloo process that exits while still in it
+    may abort in teardown ("terminate called without an active exception", seen on rank 1 in 1 of 10 CPU dry
+    runs)."""
+    if torch.distributed.is_initialized():
+        torch.distributed.barrier()
+        torch.distributed.destroy_process_group()
