@@ -90,7 +90,9 @@ def main(argv=None) -> int:
         print(f"at {n} envs and {a.gbps:.0f} GB/s: floor {floor:.3f} ms per substep, measured {meas:.3f} ms "
               f"(graph replay), {meas / floor:.1f}x the floor")
     if a.json:
-        json.dump({"per_kernel": t, "bytes_per_env_substep": per_env}, open(a.json, "w"), indent=1)
+        from warp_hand.output_dir import write_text_atomic
+
+        write_text_atomic(a.json, json.dumps({"per_kernel": t, "bytes_per_env_substep": per_env}, indent=1))
     return 0
 
 

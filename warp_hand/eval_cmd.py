@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 from .evaluation import METRICS, SHAPES
-from .output_dir import check_out_dir, staged_output
+from .output_dir import check_out_dir, staged_output, write_text_atomic
 
 THESIS = {
     "6.3": "Trained proactive brain against the heuristic (random) one on the skeleton hand: the trained brain "
@@ -217,7 +217,7 @@ def _write(a, results: dict, skipped: dict, videos: dict, video_dir: Path) -> No
         plots = _plots(tmp, results)
         (tmp / "REPORT.md").write_text(_report(a, results, skipped, plots, videos))
     if a.json:
-        Path(a.json).write_text(json.dumps({"configs": results, "skipped": skipped}, indent=1))
+        write_text_atomic(a.json, json.dumps({"configs": results, "skipped": skipped}, indent=1))
     print(f"eval: wrote {out}/REPORT.md, results.csv, results.json")
 
 

@@ -24,6 +24,7 @@ import time
 
 import numpy as np
 import torch
+import warp as wp
 
 ENVS = ("reactive", "proactive", "timing")
 
@@ -43,17 +44,10 @@ def make(name: str, num_envs: int, device: str, hand: str, seed: int):
         return ReactiveEnv(num_envs, device, ReactiveConfig(seed=seed))
     if name == "proactive":
         return ProactiveEnv(num_envs, device, ProactiveConfig(hand=hand, seed=seed))
-    gen = {}
-
-    def reactive(obs):  # random arm actions on the observations' device
-        if obs.device not in gen:
-            gen[obs.device] = torch.Generator(device=obs.device).manual_seed(seed + 1)
-        return _uniform(gen[obs.device], obs.shape[0], 7, obs.device)
-
     # a random start is nearly always outside 16-24 cm, which would end the episode at once (r_protime); as in
     # `warp-hand catch` the throw goes on, so that random arm and finger actions meet the object
-    cfg = TimingConfig(hand=hand, seed=seed, protime_ends_episode=False)
-    return TimingEnv(num_envs, reactive, RandomProactive(seed=seed + 2), device, cfg)
+    cfg = TimingConfig(hand=hand, seed=seed, protime_ends_episode=False)  # arm (7) and fingers: uniform random
+    return TimingEnv(num_envs, RandomProactive(7, seed=seed + 1), RandomProactive(seed=seed + 2), device, cfg)
 
 
 def run(env, episodes: int, seed: int = 0, energy_every: int = 25, progress=None) -> dict:
@@ -74,13 +68,8 @@ def run(env, episodes: int, seed: int = 0, energy_every: int = 25, progress=None
         resets += float(extras["log"].get("/episode/nonfinite_resets", 0.0))
         n_done = int(done.sum())
         ended += n_done
-        vel = sim.state.obj_vel if sim is not None else None
-        if vel is not None:
-            import warp as wp
-
-            speed_max = max(speed_max, float(torch.linalg.norm(wp.to_torch(vel), dim=1).max()))
-        else:
-            speed_max = max(speed_max, float(torch.linalg.norm(env.obj_vel, dim=1).max()))
+        vel = wp.to_torch(sim.state.obj_vel) if sim is not None else env.obj_vel  # the reactive env: torch
+        speed_max = max(speed_max, float(torch.linalg.norm(vel, dim=1).max()))
         if sim is not None and steps % energy_every == 0:
             energies.append(sim.energy())
         if progress is not None:
