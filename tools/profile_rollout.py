@@ -1,0 +1,126 @@
+"""Where the time of a PPO iteration goes (issue 8: the share of the physics rate reached inside training).
+
+    python tools/profile_rollout.py --device cuda --num-envs 4096 [--hand soft] [--iterations 3] [--json F]
+
+Builds the proactive learner exactly as `warp-hand train proactive` does (train.run's make_env and Runner),
+then runs rsl-rl's rollout loop by hand for --iterations iterations: first untimed (every phase launched
+back to back, as in training), then with the device synchronized around each phase to attribute the time:
+the policy's act(), the environment step split into the physics (HandSim.step, the CUDA graph), the rest of
+the step (actions, rewards, finiteness check, resets, observations, extras), rsl-rl's NaN check, storage,
+logging, and the PPO update. The first iteration compiles and captures, so it is left out of both.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import defaultdict
+
+import torch
+import warp as wp
+
+
+def build(device: str, num_envs: int, hand: str, config: str | None):
+    from warp_hand.train.config import default_config, load_overrides
+    from warp_hand.train.curriculum import ShapeCurriculum
+    from warp_hand.train.run import Runner, make_env
+
+    cfg = load_overrides(default_config("proactive"), config)
+    cur = ShapeCurriculum(starts=(0, 0, 0))
+    cur.update(0)
+    env = make_env("proactive", num_envs, device, 0, hand, cur, {}, cfg.env)
+    runner = Runner(env, cfg.rsl_rl(), log_dir=None, device=str(env.device))
+    runner.meta, runner.curriculum = {}, cur
+    return env, runner
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--num-envs", type=int, default=16)
+    p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    p.add_argument("--config", default=None, help="a train config file (as `warp-hand train --config`)")
+    p.add_argument("--iterations", type=int, default=3)
+    p.add_argument("--json", default=None)
+    a = p.parse_args(argv)
+    wp.config.quiet = True
+    env, runner = build(a.device, a.num_envs, a.hand, a.config)
+    from rsl_rl.utils.utils import find_nonfinite
+
+    dev = torch.device(env.device)
+    steps = runner.cfg["num_steps_per_env"]
+
+    def sync():
+        wp.synchronize_device(env.wp_device)
+        if dev.type == "cuda":
+            torch.cuda.synchronize(dev)
+
+    timers: dict[str, float] = defaultdict(float)
+    timed = [False]
+    sim_step = env.sim.step
+
+    def clock(name, fn, *args):
+        if not timed[0]:
+            return fn(*args)
+        sync()
+        t = time.perf_counter()
+        out = fn(*args)
+        sync()
+        timers[name] += time.perf_counter() - t
+        return out
+
+    env.sim.step = lambda: clock("physics (HandSim.step)", sim_step)
+    alg = runner.alg
+    runner.logger.init_logging_writer()
+    alg.train_mode()
+    obs = env.get_observations().to(runner.device)
+
+    def iteration(obs):
+        with torch.inference_mode():
+            for _ in range(steps):
+                actions = clock("policy act", alg.act, obs)
+                obs, rew, dones, extras = clock("env step (all)", env.step, actions)
+                clock("rsl-rl NaN check", find_nonfinite, obs, rew, dones, extras)
+                sd = clock("storage (process_env_step)", alg.process_env_step, obs, rew, dones, extras)
+                clock("logger", runner.logger.process_env_step, dones, extras, sd)
+            clock("compute returns", alg.compute_returns, obs)
+        clock("PPO update", alg.update)
+        return obs
+
+    obs = iteration(obs)  # compile kernels, capture the graph
+    sync()
+    t = time.perf_counter()
+    for _ in range(a.iterations):
+        obs = iteration(obs)
+    sync()
+    free_s = (time.perf_counter() - t) / a.iterations
+    timed[0] = True
+    t = time.perf_counter()
+    for _ in range(a.iterations):
+        obs = iteration(obs)
+    timed_s = (time.perf_counter() - t) / a.iterations
+    per_it = {k: v / a.iterations for k, v in timers.items()}
+    per_it["env step, not physics"] = per_it["env step (all)"] - per_it["physics (HandSim.step)"]
+    substeps = steps * a.num_envs * env.sim.substeps
+    res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "steps_per_iteration": steps,
+           "substeps_per_step": env.sim.substeps, "iteration_s": free_s, "iteration_s_synchronized": timed_s,
+           "phases_s": per_it,
+           "env_substeps_per_s_training": substeps / free_s,
+           "env_substeps_per_s_physics_only": substeps / per_it["physics (HandSim.step)"]}
+    res["share"] = res["env_substeps_per_s_training"] / res["env_substeps_per_s_physics_only"]
+    print(f"{a.num_envs} envs on {dev}, {a.hand} hand: {free_s:.3f} s per iteration "
+          f"({steps} steps x {env.sim.substeps} substeps), {timed_s:.3f} s with the phases synchronized")
+    for k, v in sorted(per_it.items(), key=lambda kv: -kv[1]):
+        if k != "env step (all)":
+            print(f"  {k:32s} {v:8.4f} s  {100 * v / timed_s:5.1f}%")
+    print(f"training {res['env_substeps_per_s_training']:,.0f} env-substeps/s against the physics' own "
+          f"{res['env_substeps_per_s_physics_only']:,.0f}: {100 * res['share']:.0f}%")
+    if a.json:
+        from warp_hand.output_dir import write_text_atomic
+
+        write_text_atomic(a.json, json.dumps(res, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
