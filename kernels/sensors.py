@@ -25,8 +25,11 @@ def touch_sensors(
     # out
     touch_out: wp.array2d(dtype=float),
     group_count_out: wp.array2d(dtype=int),
+    seen_out: wp.array2d(dtype=float),
 ):
-    """touch_out: (env, sensors); group_count_out: (env, 3), zeroed before the launch."""
+    """touch_out: (env, sensors); group_count_out: (env, 3), zeroed before the launch; seen_out: (env, sensors),
+    set to 1 where a sensor touches and never cleared here (a latch: "touched at some substep since the
+    environment last zeroed it", so that a decision sees an impact of a few substeps)."""
     e, s = wp.tid()
     b = sensor_bone[s]
     x = body_pos_in[e, b] + wp.quat_rotate(body_rot_in[e, b], sensor_pos[s])
@@ -34,6 +37,7 @@ def touch_sensors(
     xl = wp.quat_rotate(wp.quat_inverse(oq), x - obj_pos_in[e])
     if shape_sdf(obj_shape[e], obj_size[e], xl) < sensor_radius:
         touch_out[e, s] = 1.0
+        seen_out[e, s] = 1.0
         wp.atomic_add(group_count_out, e, sensor_group[s], 1)
     else:
         touch_out[e, s] = 0.0

@@ -170,3 +170,27 @@ def test_approach_cone_throws_fly_to_the_palm_from_inside_the_cone():
     assert np.linalg.norm(pos - palm, axis=2).min(axis=1).max() < 2e-3
     default = make(n=n, hand="skeleton")._obj[0].numpy() - palm  # approach 0: on the normal
     assert np.abs(default[:, :2]).max() < 1e-5
+
+
+def test_touch_latch_observes_contacts_between_decisions():
+    """With touch_latch the sensors read 1 for any touch during the 40 substeps before a decision; without
+    it, only the touch at the decision instant. The same throws with the same actions: the latched readings
+    contain the instantaneous ones, and catch touches the instant misses (the skeleton hand's bounces)."""
+    envs = {latch: ProactiveEnv(8, "cpu", ProactiveConfig(hand="skeleton", seed=3, touch_latch=latch))
+            for latch in (False, True)}
+    m = envs[False].model
+    k = 4 + 13 * m.num_bones
+    more = 0
+    for _ in range(12):
+        obs = {}
+        for latch, env in envs.items():
+            o, _, done, _ = env.step(torch.zeros(8, env.num_actions))
+            obs[latch] = o["policy"][:, k:k + m.num_sensors].clone()
+        assert torch.all(obs[True] >= obs[False])
+        more += int((obs[True] > obs[False]).sum())
+    assert more > 0
+    # a new episode starts with nothing latched from the last one (the object starts 16-24 cm away)
+    env = envs[True]
+    env.sim.derived.touch_seen.fill_(1.0)
+    env.reset()
+    assert float(env.get_observations()["policy"][:, k:k + m.num_sensors].sum()) == 0.0

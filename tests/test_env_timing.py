@@ -114,3 +114,37 @@ def test_catching_shortcuts_change_nothing_but_the_rewards():
     for (qa, pa, da, ha, ra), (qb, pb, db, hb, rb) in zip(*runs):
         assert np.array_equal(qa, qb) and np.array_equal(pa, pb) and np.array_equal(da, db) and np.array_equal(ha, hb)
     assert any(np.abs(t[4]).sum() > 0 for t in runs[0])  # the full run pays step rewards
+
+
+def test_a_latched_proactive_brain_sees_the_touches_between_its_decisions():
+    """A proactive brain trained with touch_latch (its env_overrides, as train.run.load_policy attaches them)
+    observes every touch since its last decision; the same throws seen by a brain without: only the touches at
+    the decision instant. The shipped arm brain brings the hand to the throws; both finger brains hold the
+    fingers still, so the two runs move alike."""
+    from warp_hand.train.run import load_policy
+
+    from warp_hand.envs.reactive import ReactiveEnv
+    from warp_hand.policies import policy_file
+
+    arm = load_policy(str(policy_file(None, "reactive")), ReactiveEnv.obs_size(), 7, "reactive")
+    seen = {}
+    for latch in (False, True):
+        calls = []
+
+        def still_fingers(obs, calls=calls):
+            calls.append(obs.clone())
+            return torch.zeros(obs.shape[0], 17)
+
+        still_fingers.env_overrides = {"touch_latch": latch}
+        env = TimingEnv(6, arm, still_fingers, "cpu", TimingConfig(hand="skeleton", seed=2,
+                                                                    protime_ends_episode=False))
+        assert env._latch is latch
+        meta = MetaHeuristic()
+        obs = env.get_observations()["policy"]
+        for _ in range(90):
+            obs = env.step(meta(obs))[0]["policy"]
+        k = 4 + 13 * env.model.num_bones
+        seen[latch] = [c[:, k:k + env.model.num_sensors] for c in calls[2:]]  # the two probes of _check_policy
+    assert len(seen[True]) == len(seen[False]) > 0
+    assert all(torch.all(a >= b) for a, b in zip(seen[True], seen[False]))
+    assert sum(int((a > b).sum()) for a, b in zip(seen[True], seen[False])) > 0

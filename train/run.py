@@ -111,7 +111,18 @@ def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
         with torch.no_grad():
             return policy(obs)
 
+    act.env_overrides = trained_env(path)
     return act
+
+
+def trained_env(path: str) -> dict:
+    """The env overrides a policy file was trained with: the "env" of the JSON `warp-hand train` wrote beside it
+    (policy.pt -> policy.json, shipped NAME.pt -> NAME.json); {} where there is none."""
+    meta = Path(path).with_suffix(".json")
+    try:
+        return dict(json.loads(meta.read_text())["ppo"].get("env") or {})
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
 
 
 def env_config(cls, overrides: dict | None, **given):

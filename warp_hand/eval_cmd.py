@@ -139,8 +139,9 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
 
 def _train_env(folder: Path, name: str) -> dict:
     """The env overrides a policy was trained with (its <name>.json from `warp-hand train`), {} if none."""
-    meta = folder / f"{name}.json"
-    return dict(json.loads(meta.read_text())["ppo"].get("env") or {}) if meta.is_file() else {}
+    from .train.run import trained_env
+
+    return trained_env(str(folder / f"{name}.pt"))
 
 
 def _describe_throws(overrides: dict) -> str:

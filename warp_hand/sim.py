@@ -101,6 +101,7 @@ class Derived:
         self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
         self.touch = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where a sensor touches the object
         self.touch_count = wp.zeros((n, 3), dtype=int, device=d)  # active inside, thumb-inside, outside sensors
+        self.touch_seen = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where touched since zeroed
 
 
 class HandSim:
@@ -158,7 +159,7 @@ class HandSim:
         self._launch("sensors", touch_sensors, (m.num_envs, m.num_sensors),
                      inputs=[m.sensor_bone, m.sensor_pos, m.sensor_group, m.sensors.radius, m.obj_shape, m.obj_size,
                              d.body_pos, d.body_rot, s.obj_pos, s.obj_rot],
-                     outputs=[d.touch, d.touch_count])
+                     outputs=[d.touch, d.touch_count, d.touch_seen])
 
     def sense(self, s: HandState) -> None:
         """Bone kinematics and touch sensors of state s (into self.derived), outside the substep loop."""

@@ -56,6 +56,11 @@ class ProactiveConfig:
     """0: the object flies along the palm normal (the thesis: "facing the palm"); > 0: from a direction drawn
     uniformly from the cone of this half-angle about the normal (our addition, to train for the directions
     the reactive brain leaves in the whole pipeline)."""
+    touch_latch: bool = False
+    """False (the thesis): the touch sensors are observed as they are at the decision instant. True: a sensor
+    reads 1 if it touched the object at any substep since the last decision (an impact on the skeleton hand
+    lasts a few ms and is often over by the next 40 ms decision). The rewards count the sensors at the decision
+    instant either way."""
     action_strength_deg: float = 60.0
     """Table 5.1: clamped actions times 60 (degrees per decision)."""
     max_distance: float = 0.24
@@ -221,13 +226,17 @@ class ProactiveEnv(BatchedVecEnv):
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
-        self._steps_t.mul_(1 - wp.to_torch(self._mask))
+        keep = 1 - wp.to_torch(self._mask)
+        self._steps_t.mul_(keep)
+        wp.to_torch(self.sim.derived.touch_seen).mul_(keep[:, None])  # a new episode has touched nothing yet
 
     def _observe(self) -> None:
         m, s, dv = self.model, self.sim.state, self.sim.derived
         self.sim.sense(s)  # bone poses and touch status of the current state (new episodes included)
         wp.launch(proactive_observe, dim=self.num_envs,
                   inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.obs_dim, s.wrist_pos, s.wrist_rot,
-                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch, m.obj_shape, s.obj_pos,
+                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega,
+                          dv.touch_seen if self.cfg.touch_latch else dv.touch, m.obj_shape, s.obj_pos,
                           s.obj_rot, s.obj_vel, s.obj_omega],
                   outputs=[self._obs_wp[self._which]], device=m.device)
+        dv.touch_seen.zero_()  # the latch starts again for the next decision

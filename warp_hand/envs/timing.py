@@ -80,6 +80,9 @@ class TimingEnv(BatchedVecEnv):
         # the proactive environment's action table and observations, on this env's sim
         self._pro_actions = ActionTable(self.model)
         self._pro_cfg = ProactiveConfig()  # the proactive environment's action strength and reward settings
+        # the proactive brain sees its sensors as it was trained to (ProactiveConfig.touch_latch; a policy loaded by
+        # train.run.load_policy carries the env settings of its training)
+        self._latch = bool(getattr(proactive, "env_overrides", {}).get("touch_latch", False))
         self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
@@ -140,6 +143,7 @@ class TimingEnv(BatchedVecEnv):
                 pa = self.proactive(wp.to_torch(self._pro_obs)).clamp(-1, 1) * decide[:, None]
             wp.to_torch(self._pro_act).copy_(pa)
             self._pro_actions.apply(self._pro_act, sim.control.q_target, self._pro_cfg.action_strength_deg)
+            wp.to_torch(sim.derived.touch_seen).mul_((~decide)[:, None])  # the latch restarts where a brain decided
         self.pro_timer = torch.where(decide, torch.zeros_like(self.pro_timer), self.pro_timer) + self.tick
         self.pro_time += self.tick * self.pro_on
         sim.step()
@@ -189,7 +193,8 @@ class TimingEnv(BatchedVecEnv):
         self.sim.sense(s)
         wp.launch(proactive_observe, dim=self.num_envs,
                   inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.pro_obs_dim, s.wrist_pos, s.wrist_rot,
-                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch, m.obj_shape, s.obj_pos,
+                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega,
+                          dv.touch_seen if self._latch else dv.touch, m.obj_shape, s.obj_pos,
                           s.obj_rot, s.obj_vel, s.obj_omega], outputs=[self._pro_obs], device=m.device)
 
     def _pro_rewards(self) -> torch.Tensor:
@@ -239,6 +244,7 @@ class TimingEnv(BatchedVecEnv):
             t[mask] = False
         self.pro_timer[mask] = 0.0
         self.pro_time[mask] = 0.0
+        wp.to_torch(self.sim.derived.touch_seen)[mask] = 0.0
         self._steps_t[mask] = 0
 
     def _observe(self) -> None:
