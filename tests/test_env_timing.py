@@ -148,3 +148,46 @@ def test_a_latched_proactive_brain_sees_the_touches_between_its_decisions():
     assert len(seen[True]) == len(seen[False]) > 0
     assert all(torch.all(a >= b) for a, b in zip(seen[True], seen[False]))
     assert sum(int((a > b).sum()) for a, b in zip(seen[True], seen[False])) > 0
+
+
+def test_a_start_distance_action_starts_the_proactive_brain_where_it_names():
+    """proactive_start "distance": action 1 names a start distance (the window's middle + a x start_range);
+    the brain starts on the first tick whose object-palm distance (observation 1) is below it, and not before."""
+    from warp_hand.train.run import load_policy
+
+    from warp_hand.envs.reactive import ReactiveEnv
+    from warp_hand.policies import policy_file
+
+    arm = load_policy(str(policy_file(None, "reactive")), ReactiveEnv.obs_size(), 7, "reactive")
+    env = TimingEnv(6, arm, RandomProactive(), "cpu", TimingConfig(hand="skeleton", seed=1,
+                                                                    proactive_start="distance"))
+    a = torch.tensor([[1.0, -0.5], [1.0, 0.0], [1.0, 0.5], [1.0, 0.25], [1.0, 1.0], [1.0, -1.0]])
+    named = 0.20 + a[:, 1] * 0.12
+    obs = env.get_observations()["policy"]
+    started_at = torch.full((6,), float("nan"))
+    first = torch.ones(6, dtype=torch.bool)  # still in its first episode
+    for _ in range(120):
+        before = env.pro_on.clone()
+        d = obs[:, 1].clone()
+        td, _, done, _ = env.step(a)
+        obs = td["policy"]
+        started = (d < named) & ~before & first  # what the rule says; the env starts exactly these
+        started_at = torch.where(started, d, started_at)
+        assert torch.equal(env.pro_on[first & ~done], (before | started)[first & ~done])
+        first &= ~done
+    ok = ~started_at.isnan()
+    assert ok.sum() >= 2 and torch.all(started_at[ok] < named[ok])
+    with pytest.raises(ValueError, match="proactive_start"):
+        make(proactive_start="soon")
+
+
+def test_a_trained_meta_brain_brings_its_action_settings_to_the_catch():
+    from warp_hand.catching import catching_config
+
+    def meta(obs):
+        return torch.zeros(obs.shape[0], 2)
+
+    meta.env_overrides = {"proactive_start": "distance", "start_range": 0.1, "hold_s": 5.0}
+    c = catching_config(meta, hand="skeleton")
+    assert c.proactive_start == "distance" and c.start_range == 0.1 and c.hold_s == 1.0  # only the action's
+    assert catching_config(MetaHeuristic(), hand="skeleton").proactive_start == "now"

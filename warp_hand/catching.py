@@ -32,10 +32,18 @@ class Throw:
                 "target_m": [round(float(x), 4) for x in self.target], "horizontal_speed_m_s": self.speed}
 
 
-def catching_config(**given) -> TimingConfig:
+META_SETTINGS = ("proactive_start", "start_range", "start_window")
+"""The timing environment's settings that say what a meta brain's actions mean."""
+
+
+def catching_config(meta=None, **given) -> TimingConfig:
     """The timing environment as a catch runs it: a start outside the 16-24 cm window does not end the throw,
-    and only the terms that end an episode are computed (TimingConfig's protime_ends_episode, rewards)."""
-    return TimingConfig(**{"protime_ends_episode": False, "rewards": False, **given})
+    and only the terms that end an episode are computed (TimingConfig's protime_ends_episode, rewards). A
+    trained meta brain brings the settings its actions were trained under (its env_overrides, see
+    train.run.load_policy), e.g. proactive_start "distance"."""
+    trained = getattr(meta, "env_overrides", None) or {}
+    own = {k: tuple(v) if isinstance(v, list) else v for k, v in trained.items() if k in META_SETTINGS}
+    return TimingConfig(**{"protime_ends_episode": False, "rewards": False, **own, **given})
 
 
 class ThrowError(ValueError):
@@ -129,7 +137,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     `record` envs. An env's episode ends as the timing environment ends it (caught = an inside sensor
     touches the object when the proactive phase ends); frames go on until every env has ended."""
     n = len(throws)
-    env = TimingEnv(n, reactive, proactive, device, catching_config(hand=hand, seed=seed, max_s=max_s))
+    env = TimingEnv(n, reactive, proactive, device, catching_config(meta, hand=hand, seed=seed, max_s=max_s))
     env.auto_reset = False
     t = lambda x, dt=torch.float32: torch.as_tensor(np.asarray(x), dtype=dt)  # noqa: E731
     env.set_throws(t([th.shape for th in throws], torch.long), t([th.start for th in throws]),

@@ -107,7 +107,7 @@ def main(argv=None) -> int:
         reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     except PolicyError as exc:
         p.error(str(exc))
-    env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(hand=a.hand, seed=a.seed))
+    env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed))
     print(json.dumps(summarize(measure(env, meta))))
     return 0
 

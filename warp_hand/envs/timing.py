@@ -9,7 +9,8 @@ tick of 17 substeps (58.8 Hz, the nearest whole number of milliseconds to the th
 running proactive brain decides at the first tick at least 40 ms after its last decision (every 34
 or 51 ms, 25 Hz on average); in between its targets stand, as in the proactive environment.
 
-Actions (2): a value > 0 starts the reactive / the proactive brain (once; it then keeps running).
+Actions (2): a value > 0 starts the reactive / the proactive brain (once; it then keeps running); with
+proactive_start "distance" the second names the distance at which the proactive brain starts.
 Observations (12, Section 5.4): shape id, object-palm distance, object minus palm (wrist frame, 3),
 object velocity (3), reactive success (palm hit so far), proactive success (an inside sensor active),
 hand touch (distance < 15 cm), hand inside touch (distance < 5 cm).
@@ -54,6 +55,15 @@ class TimingConfig:
     rewards: bool = True
     """False (the catching animation): only the terms that end an episode are computed (palm hit, out of
     reach, the proactive phase's end); the step rewards of both brains are left at 0."""
+    proactive_start: str = "now"
+    """How action 1 starts the proactive brain. "now" (the thesis): a value > 0 starts it on this tick.
+    "distance" (ours, for exploration): the action names a start distance, start_window's middle +
+    clamp(action, -1, 1) x start_range [m] (8-32 cm by default), and the brain starts on the first tick the
+    object is nearer than the distance named on that tick. With "now", a brain that has learned not to start far
+    away starts inside the window only by chance: at the median 5.7 m/s the object crosses the 8 cm window in
+    14 ms, less than one 17 ms tick, so the start must fall on one particular tick; a trained timing brain
+    never found it (TRAINING.md). A distance is found by the gradient."""
+    start_range: float = 0.12
     protime_ends_episode: bool = True
     """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
@@ -68,6 +78,8 @@ class TimingEnv(BatchedVecEnv):
     def __init__(self, num_envs: int, reactive: Policy, proactive: Policy, device: str = "cpu",
                  cfg: TimingConfig | None = None):
         self.cfg = c = cfg if cfg is not None else TimingConfig()
+        if c.proactive_start not in ("now", "distance"):
+            raise ValueError(f"proactive_start must be 'now' or 'distance', not {c.proactive_start!r}")
         self.num_envs = n = num_envs
         self.num_actions = 2
         self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed))
@@ -118,7 +130,11 @@ class TimingEnv(BatchedVecEnv):
         self._sync_object_to_reactive()
         palm, _ = re._palm()
         dist = (re.obj_pos - palm).norm(dim=1)
-        starting = (actions[:, 1] > 0) & ~self.pro_on
+        if c.proactive_start == "distance":
+            named = 0.5 * (c.start_window[0] + c.start_window[1]) + actions[:, 1].clamp(-1, 1) * c.start_range
+            starting = (dist < named) & ~self.pro_on
+        else:
+            starting = (actions[:, 1] > 0) & ~self.pro_on
         r_protime = torch.where(starting & ((dist < c.start_window[0]) | (dist > c.start_window[1])), -1.0, 0.0)
         self.re_on |= actions[:, 0] > 0
         self.pro_on |= starting
