@@ -6,12 +6,12 @@ OUT=${OUT:-/tmp/out}
 bash .devpkgs/b/install.sh > "$OUT/install.txt" 2>&1
 python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$OUT/install.txt" 2>&1
 export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1
-SKIP_TESTS=1 ENVS=8192 ENVS_SOFT=8192 timeout 170 bash tools/device_run.sh > "$OUT/run.txt" 2>&1
-for n in 4096 8192; do
-  timeout 100 python tools/profile_rollout.py --device cuda --num-envs $n --config train/configs/proactive_pipeline.json \
+SKIP_TESTS=1 ENVS=8192 ENVS_SOFT=8192 timeout 150 bash tools/device_run.sh > "$OUT/run.txt" 2>&1
+for n in ${PROFILE_ENVS:-4096 8192}; do
+  timeout 90 python tools/profile_rollout.py --device cuda --num-envs $n --config train/configs/proactive_pipeline.json \
     --json "$OUT/profile_$n.json" > "$OUT/profile_$n.txt" 2>&1
 done
-timeout 150 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
+timeout 120 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --num-envs 4096 --json "$OUT/longrun.json" --no-progress > "$OUT/longrun.txt" 2>&1
 echo "longrun exit $?" >> "$OUT/longrun.txt"
 cd "$OUT" && tar czf /tmp/all.tgz . && rm -rf "${OUT:?}"/* && mv /tmp/all.tgz "$OUT/"

@@ -101,7 +101,7 @@ class TimingEnv(BatchedVecEnv):
         self._check_policy(proactive, self.pro_obs_dim, 17, "proactive")
         z = lambda dtype=torch.float32: torch.zeros(n, dtype=dtype, device=self.device)  # noqa: E731
         self.re_on, self.pro_on = z(torch.bool), z(torch.bool)
-        self.pro_timer, self.pro_time = z(), z()
+        self.pro_timer, self.pro_time, self.start_dist = z(), z(), z()
         self.palm_hit, self.held, self.came_near = z(torch.bool), z(torch.bool), z(torch.bool)
         self._steps_t = z(torch.long)
         d = self.model.device
@@ -138,6 +138,7 @@ class TimingEnv(BatchedVecEnv):
         r_protime = torch.where(starting & ((dist < c.start_window[0]) | (dist > c.start_window[1])), -1.0, 0.0)
         self.re_on |= actions[:, 0] > 0
         self.pro_on |= starting
+        self.start_dist = torch.where(starting, dist, self.start_dist)
         self.pro_timer = torch.where(starting, torch.full_like(self.pro_timer, c.proactive_period_s), self.pro_timer)
         # reactive brain: 3 degrees per tick on the arm, the wrist follows over the tick
         re._observe()  # the reactive brain sees this tick's arm and object
@@ -197,7 +198,9 @@ class TimingEnv(BatchedVecEnv):
         terminated = (r_repos != 0) | pro_end
         if c.protime_ends_episode:
             terminated |= r_protime != 0
-        return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside})
+        in_window = self.pro_on & (self.start_dist >= c.start_window[0]) & (self.start_dist <= c.start_window[1])
+        return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside,
+                                                                    "started_in_window": in_window})
 
     # --- internals -------------------------------------------------------------------------------
     def _sync_object_to_reactive(self) -> None:
