@@ -191,3 +191,16 @@ def test_a_trained_meta_brain_brings_its_action_settings_to_the_catch():
     c = catching_config(meta, hand="skeleton")
     assert c.proactive_start == "distance" and c.start_range == 0.1 and c.hold_s == 1.0  # only the action's
     assert catching_config(MetaHeuristic(), hand="skeleton").proactive_start == "now"
+
+
+def test_step_weights_weigh_the_two_brains_step_rewards():
+    """reward = w0 r_reactive + w1 r_proactive + the terminal terms, per env (checked on the mean over envs)."""
+    for w in ((0.5, 0.5), (0.5, 0.0)):
+        env = make(n=4, step_weights=w, protime_ends_episode=False)
+        for _ in range(3):
+            _, rew, _, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))  # both brains run from the first tick
+            log = extras["log"]
+            want = (w[0] * log["/reward/reactive"] + w[1] * log["/reward/proactive"] + log["/reward/repos"]
+                    + log["/reward/protime"] + log["/reward/prosteady"])
+            assert torch.isclose(rew.mean(), torch.as_tensor(want), atol=1e-6)
+        assert float(log["/reward/proactive"]) != 0.0  # the weight is tested on a term that pays

@@ -14,7 +14,7 @@ proactive_start "distance" the second names the distance at which the proactive 
 Observations (12, Section 5.4): shape id, object-palm distance, object minus palm (wrist frame, 3),
 object velocity (3), reactive success (palm hit so far), proactive success (an inside sensor active),
 hand touch (distance < 15 cm), hand inside touch (distance < 5 cm).
-Rewards: r_step = 0.5 r_reactive + 0.5 r_proactive (each brain's step reward while it runs);
+Rewards: r_step = 0.5 r_reactive + 0.5 r_proactive (each brain's step reward while it runs; step_weights);
 terminal r_repos (-1: out of reach or behind the shoulder), r_protime (-1: the proactive brain
 started outside 16-24 cm of the palm, or the object hit the palm before it started) and r_prosteady
 (+1 if an inside sensor is active at the end of the proactive phase, else -1; the phase ends after
@@ -64,6 +64,11 @@ class TimingConfig:
     14 ms, less than one 17 ms tick, so the start must fall on one particular tick; a trained timing brain
     never found it (TRAINING.md). A distance is found by the gradient."""
     start_range: float = 0.12
+    step_weights: tuple[float, float] = (0.5, 0.5)
+    """r_step = w_0 r_reactive + w_1 r_proactive (the thesis: 0.5 and 0.5). With a proactive brain that seldom
+    gets the thumb onto the object, r_proactive is mostly its thumb penalty (0.3 x -1 a decision), so starting
+    the brain at all costs more than letting the object hit the palm (r_protime -1): w_1 = 0 leaves the timing
+    learner the terminal terms to choose a start by."""
     protime_ends_episode: bool = True
     """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
@@ -194,7 +199,7 @@ class TimingEnv(BatchedVecEnv):
         pro_end = self.pro_on & ((self.pro_time >= c.hold_s) | gone)
         r_steady = torch.where(pro_end, torch.where(inside, 1.0, -1.0), 0.0)
         terms = torch.stack([r_re, r_pro, r_repos, r_protime, r_steady], 1)
-        reward = 0.5 * r_re + 0.5 * r_pro + r_repos + r_protime + r_steady
+        reward = c.step_weights[0] * r_re + c.step_weights[1] * r_pro + r_repos + r_protime + r_steady
         terminated = (r_repos != 0) | pro_end
         if c.protime_ends_episode:
             terminated |= r_protime != 0
