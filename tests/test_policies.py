@@ -30,7 +30,7 @@ def test_shipped_policy_runs_in_its_environment(name):
     assert res["episodes"] == 64
     if learner == "reactive":  # TRAINING.md: 91.5% on 4096 throws; 64 throws leave room for chance
         assert res["success"] > 0.8, res
-    if name == "proactive_skeleton":  # TRAINING.md: 59.8% held on 1024 throws; the random brain holds 0%
+    if name == "proactive_skeleton":  # TRAINING.md: 62.7% held on 1024 throws; the random brain holds 0%
         assert res["success"] > 0.35, res
     if name == "proactive_soft":  # TRAINING.md: 13.5% held on 512 of its fast throws; the random brain: 1.2% of 256
         assert res["success"] > 0.04, res
