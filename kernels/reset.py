@@ -25,6 +25,7 @@ def reset_envs(
     obj_rot_out: wp.array(dtype=wp.quat),
     obj_vel_out: wp.array(dtype=wp.vec3),
     obj_omega_out: wp.array(dtype=wp.vec3),
+    touch_seen_out: wp.array2d(dtype=float),
 ):
     e, l = wp.tid()
     if mask[e] == 0:
@@ -43,3 +44,5 @@ def reset_envs(
         obj_rot_out[e] = obj_rot0[e]
         obj_vel_out[e] = obj_vel0[e]
         obj_omega_out[e] = obj_omega0[e]
+        for k in range(touch_seen_out.shape[1]):  # a new episode has touched nothing yet (the sensors' latch)
+            touch_seen_out[e, k] = 0.0

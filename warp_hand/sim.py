@@ -284,13 +284,14 @@ class HandSim:
     def reset(self, mask: wp.array, q: wp.array, wrist_pos: wp.array, wrist_rot: wp.array, obj_pos: wp.array,
               obj_rot: wp.array, obj_vel: wp.array, obj_omega: wp.array) -> None:
         """Reset the envs whose mask (env,) int is nonzero: joints at rest at q (env, links) with zero rates,
-        targets = q, the wrist still at the given pose, the object at the given pose and velocity.
-        Other envs are untouched."""
+        targets = q, the wrist still at the given pose, the object at the given pose and velocity, the sensors'
+        latch (derived.touch_seen) cleared. Other envs are untouched."""
         s, c, m = self.state, self.control, self.model
         self._launch("reset", reset_envs, (m.num_envs, m.num_links),
                      inputs=[mask, q, wrist_pos, wrist_rot, obj_pos, obj_rot, obj_vel, obj_omega],
                      outputs=[s.q, s.qd, c.q_target, s.wrist_pos, s.wrist_rot, s.wrist_vel, s.wrist_omega,
-                              c.wrist_vel_cmd, c.wrist_omega_cmd, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega])
+                              c.wrist_vel_cmd, c.wrist_omega_cmd, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega,
+                              self.derived.touch_seen])
         if m.num_points:  # the points start at rest on the reset bones
             self.kinematics(s)
             self._launch("soft_reset", soft_reset, (m.num_envs, m.num_points),

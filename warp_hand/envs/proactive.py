@@ -226,17 +226,21 @@ class ProactiveEnv(BatchedVecEnv):
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
-        keep = 1 - wp.to_torch(self._mask)
-        self._steps_t.mul_(keep)
-        wp.to_torch(self.sim.derived.touch_seen).mul_(keep[:, None])  # a new episode has touched nothing yet
+        self._steps_t.mul_(1 - wp.to_torch(self._mask))
 
     def _observe(self) -> None:
-        m, s, dv = self.model, self.sim.state, self.sim.derived
-        self.sim.sense(s)  # bone poses and touch status of the current state (new episodes included)
-        wp.launch(proactive_observe, dim=self.num_envs,
-                  inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.obs_dim, s.wrist_pos, s.wrist_rot,
-                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega,
-                          dv.touch_seen if self.cfg.touch_latch else dv.touch, m.obj_shape, s.obj_pos,
-                          s.obj_rot, s.obj_vel, s.obj_omega],
-                  outputs=[self._obs_wp[self._which]], device=m.device)
-        dv.touch_seen.zero_()  # the latch starts again for the next decision
+        observe(self.sim, self._obs_wp[self._which], self.cfg.touch_latch)
+        self.sim.derived.touch_seen.zero_()  # the latch starts again for the next decision
+
+
+def observe(sim: HandSim, obs_out: wp.array, latch: bool) -> None:
+    """The proactive brain's observations (ProactiveEnv.obs_size) of sim's current state into obs_out (env, obs):
+    bone poses and touch status of the state first (new episodes included); the sensors as they are now, or
+    with latch their "touched since zeroed" flags (ProactiveConfig.touch_latch)."""
+    m, s, dv = sim.model, sim.state, sim.derived
+    sim.sense(s)
+    wp.launch(proactive_observe, dim=m.num_envs,
+              inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), obs_out.shape[1], s.wrist_pos, s.wrist_rot,
+                      dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch_seen if latch else dv.touch,
+                      m.obj_shape, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega],
+              outputs=[obs_out], device=m.device)

@@ -29,13 +29,14 @@ import numpy as np
 import torch
 import warp as wp
 
-from warp_hand.kernels.proactive import proactive_observe, proactive_rewards
+from warp_hand.kernels.proactive import proactive_rewards
 
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
 from .common import BatchedVecEnv
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
+from .proactive import observe as observe_proactive
 from .reactive import ReactiveConfig, ReactiveEnv
 
 TERMS = ("reactive", "proactive", "repos", "protime", "prosteady")
@@ -213,13 +214,7 @@ class TimingEnv(BatchedVecEnv):
         self.reactive_env.obj_vel.copy_(wp.to_torch(self.sim.state.obj_vel))
 
     def _pro_observe(self) -> None:
-        m, s, dv = self.model, self.sim.state, self.sim.derived
-        self.sim.sense(s)
-        wp.launch(proactive_observe, dim=self.num_envs,
-                  inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), self.pro_obs_dim, s.wrist_pos, s.wrist_rot,
-                          dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega,
-                          dv.touch_seen if self._latch else dv.touch, m.obj_shape, s.obj_pos,
-                          s.obj_rot, s.obj_vel, s.obj_omega], outputs=[self._pro_obs], device=m.device)
+        observe_proactive(self.sim, self._pro_obs, self._latch)
 
     def _pro_rewards(self) -> torch.Tensor:
         s, dv, pc = self.sim.state, self.sim.derived, self._pro_cfg
@@ -268,7 +263,6 @@ class TimingEnv(BatchedVecEnv):
             t[mask] = False
         self.pro_timer[mask] = 0.0
         self.pro_time[mask] = 0.0
-        wp.to_torch(self.sim.derived.touch_seen)[mask] = 0.0
         self._steps_t[mask] = 0
 
     def _observe(self) -> None:
