@@ -11,8 +11,7 @@ def test_eval_writes_the_report_and_names_what_it_skipped(tmp_path):
     assert main(["eval", "--throws", "4", "--only", "6.3,6.7", "--out", str(out), "--json", str(js),
                  "--policies", str(tmp_path), "--videos", "1"]) == 0
     assert {p.name for p in out.iterdir()} == {"REPORT.md", "results.csv", "results.json", "success.png", "videos"}
-    # 6.3's side-by-side video (the shipped skeleton brain against the random one); 6.4 and 6.5 need
-    # proactive_soft.pt, which is not shipped, and are not asked for here
+    # 6.3's side-by-side video (the shipped skeleton brain against the random one); 6.4 and 6.5 are not asked for
     assert [p.name for p in (out / "videos").iterdir()] == ["6.3_sphere_0.mp4"]
     assert (out / "videos" / "6.3_sphere_0.mp4").stat().st_size > 10_000
     doc = json.loads(js.read_text())
@@ -62,6 +61,28 @@ def test_both_brains_of_a_section_get_the_trained_brains_throws(tmp_path):
     lo, hi = want["speed"]
     assert len(configs) == 2 and throws == {f"{lo:g}-{hi:g} m/s from 0.16-0.24 m, within "
                                             f"{want['approach_deg']:g} deg of the palm normal"}
+
+
+def test_6_5_puts_both_hands_on_the_skeleton_brains_throws(tmp_path):
+    """6.5 compares the hands on the same throws, each with its own brain: without proactive_soft_thesis.pt it is
+    skipped and names the file; with one (here the shipped soft brain under that name, trained on other throws)
+    both rows run on the skeleton brain's training throws, not on the soft file's own."""
+    import shutil
+
+    from warp_hand.policies import shipped_dir
+
+    js = tmp_path / "r.json"
+    args = ["eval", "--throws", "2", "--only", "6.5", "--videos", "0", "--json", str(js), "--policies", str(tmp_path)]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    doc = json.loads(js.read_text())
+    assert not doc["configs"] and all("proactive_soft_thesis.pt" in why for why in doc["skipped"].values())
+    for ext in ("pt", "json"):  # the skeleton brain comes from the shipped ones, the soft one from --policies
+        shutil.copy(shipped_dir() / f"proactive_soft.{ext}", tmp_path / f"proactive_soft_thesis.{ext}")
+    assert main([*args, "--out", str(tmp_path / "b")]) == 0
+    configs = json.loads(js.read_text())["configs"]
+    assert set(configs) == {"6.5 skeleton hand, its trained brain", "6.5 soft hand, its trained brain"}
+    assert {v["all"]["throws"] for v in configs.values()} == {"1-2 m/s from 0.16-0.24 m, on the palm normal"}
+    assert "skeleton brain's training distribution" in (tmp_path / "b" / "REPORT.md").read_text()
 
 
 @pytest.mark.parametrize("extra, message", [

@@ -3,8 +3,10 @@ configuration; writes REPORT.md, results.csv, results.json and PNG plots into --
 
 A configuration whose policy file is missing is skipped and the report says which file it needs.
 Policy files are looked up in --policies first, then among the shipped ones (assets/policies/):
-proactive_skeleton.pt, proactive_soft.pt, timing.pt, reactive.pt and, for 6.7, reactive_forward05.pt and
-reactive_constdisp.pt (each with the .json that training wrote, whose "env" settings are used).
+proactive_skeleton.pt, proactive_soft.pt, timing.pt, reactive.pt; for 6.5 proactive_soft_thesis.pt (a soft-hand
+brain trained on the skeleton brain's throws, so that both hands are compared on the same throws, each with a
+brain trained for it); for 6.7 reactive_flat_hit.pt, reactive_forward05.pt and reactive_constdisp.pt (each with
+the .json that training wrote, whose "env" settings are used).
 """
 from __future__ import annotations
 
@@ -56,6 +58,10 @@ def _configs():
     for sec, hand in (("6.3", "skeleton"), ("6.4", "soft")):
         c.append((sec, f"{hand} hand, trained proactive", "proactive", [f"proactive_{hand}"], {"hand": hand}))
         c.append((sec, f"{hand} hand, heuristic proactive", "proactive", [], {"hand": hand, "heuristic": True}))
+    both = ["proactive_skeleton", "proactive_soft_thesis"]  # 6.5: both hands on the skeleton brain's throws
+    c.append(("6.5", "skeleton hand, its trained brain", "proactive", both, {"hand": "skeleton"}))
+    c.append(("6.5", "soft hand, its trained brain", "proactive", both,
+              {"hand": "soft", "file": "proactive_soft_thesis"}))
     c.append(("6.6", "trained meta", "pipeline", ["reactive", "proactive_soft", "timing"], {"meta": "trained"}))
     c.append(("6.6", "heuristic meta", "pipeline", ["reactive", "proactive_soft"], {"meta": "heuristic"}))
     for name, file in (("forward 0.65, distance-scaled displacement, flat hit reward 10", "reactive_flat_hit"),
@@ -85,9 +91,11 @@ def run_eval(a) -> int:
         print(f"eval: {key} ({a.throws} throws)")
         # the policies of one configuration come from one folder: the first that holds all of them
         folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), folders[-1])
-        if kind == "proactive":  # both brains of a section on the trained brain's training throws
-            trained = _find(folders, f"proactive_{opt['hand']}")
+        if kind == "proactive":  # both brains of a section on the (skeleton, for 6.5) trained brain's throws
+            trained = _find(folders, "proactive_skeleton" if sec == "6.5" else f"proactive_{opt['hand']}")
             opt = {**opt, "env": _train_env(trained.parent, trained.stem) if trained else {}}
+            if not opt.get("heuristic"):  # the brain itself from wherever it is found first
+                folder = _find(folders, opt.get("file", f"proactive_{opt['hand']}")).parent
         results[key] = _run_one(kind, opt, folder, a, n)
     import tempfile
 
@@ -100,7 +108,7 @@ def run_eval(a) -> int:
 VIDEO_PAIRS = (  # (section, (brain, hand) left, (brain, hand) right); brain None is the random heuristic
     ("6.3", ("proactive_skeleton", "skeleton"), (None, "skeleton")),
     ("6.4", ("proactive_soft", "soft"), (None, "soft")),
-    ("6.5", ("proactive_soft", "soft"), ("proactive_skeleton", "skeleton")),
+    ("6.5", ("proactive_skeleton", "skeleton"), ("proactive_soft_thesis", "soft")),
 )
 
 
@@ -169,7 +177,7 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
         overrides = opt["env"]  # the trained brain's training throws (its policy.json's env overrides)
         env = ProactiveEnv(n, a.device, env_config(ProactiveConfig, overrides, hand=opt["hand"], seed=a.seed))
         brain = (RandomProactive(seed=a.seed) if opt.get("heuristic")
-                 else _policy(folder, f"proactive_{opt['hand']}", env.obs_dim, 17))
+                 else _policy(folder, opt.get("file", f"proactive_{opt['hand']}"), env.obs_dim, 17))
         out = proactive_metrics(env, brain, a.throws)
         out["all"]["throws"] = _describe_throws(overrides)
         return out
@@ -257,15 +265,6 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
              "configuration of a section. Metrics: see `warp_hand/evaluation.py`.", ""]
     for sec in ("6.3", "6.4", "6.5", "6.6", "6.7"):
         lines += [f"## {sec}", "", f"Thesis: {THESIS[sec]}", ""]
-        if sec == "6.5":
-            have = [k for k in results if k.startswith(("6.3", "6.4")) and "trained" in k]
-            lines += ["Ours: the trained rows of 6.3 (skeleton) and 6.4 (soft), each on its brain's training throws "
-                      "(their Throws lines); where those differ, the rows do not compare the hands alone."
-                      if len(have) == 2 else
-                      "Ours: needs both proactive_skeleton.pt and proactive_soft.pt.", ""]
-            lines += [f"- video (both hands on the soft brain's training throws): [videos/{v}](videos/{v})"
-                      for v in videos.get(sec, [])]
-            continue
         rows = {k: v for k, v in results.items() if k.startswith(sec)}
         for k, why in skipped.items():
             if k.startswith(sec):
@@ -282,8 +281,8 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
                                  + " | ".join(_fmt(v.get(c)) for c in cols) + " |")
             throws = sorted({per["all"]["throws"] for per in rows.values() if "throws" in per.get("all", {})})
             if throws:
-                lines += ["", "Throws (the trained brain's training distribution, for both brains): "
-                          + "; ".join(throws) + "."]
+                whose = "the skeleton brain's" if sec == "6.5" else "the trained brain's"
+                lines += ["", f"Throws ({whose} training distribution, for both brains): " + "; ".join(throws) + "."]
         if videos.get(sec):
             lines += ["", "Side by side on the same throw (left, right as titled in the video):", ""]
             lines += [f"- [videos/{v}](videos/{v})" for v in videos[sec]]
