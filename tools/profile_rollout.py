@@ -1,6 +1,7 @@
 """Where the time of a PPO iteration goes (issue 8: the share of the physics rate reached inside training).
 
     python tools/profile_rollout.py --device cuda --num-envs 4096 [--hand soft] [--iterations 3] [--json F]
+                                    [--config FILE] [--init CHECKPOINT]
 
 Builds the proactive learner exactly as `warp-hand train proactive` does (train.run's make_env and Runner),
 then runs rsl-rl's rollout loop by hand for --iterations iterations: first untimed (every phase launched
@@ -8,6 +9,8 @@ back to back, as in training), then with the device synchronized around each pha
 the policy's act(), the environment step split into the physics (HandSim.step, the CUDA graph), the rest of
 the step (actions, rewards, finiteness check, resets, observations, extras), rsl-rl's NaN check, storage,
 logging, and the PPO update. The first iteration compiles and captures, so it is left out of both.
+--init loads a trained checkpoint's networks (as `warp-hand train --init`): a brain that holds the object keeps
+it in contact with the hand, which costs the physics more than the bounces of an untrained one.
 """
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ import torch
 import warp as wp
 
 
-def build(device: str, num_envs: int, hand: str, config: str | None):
+def build(device: str, num_envs: int, hand: str, config: str | None, init: str | None = None):
     from warp_hand.train.config import default_config, load_overrides
     from warp_hand.train.curriculum import ShapeCurriculum
     from warp_hand.train.run import Runner, make_env
@@ -31,6 +34,8 @@ def build(device: str, num_envs: int, hand: str, config: str | None):
     env = make_env("proactive", num_envs, device, 0, hand, cur, {}, cfg.env)
     runner = Runner(env, cfg.rsl_rl(), log_dir=None, device=str(env.device))
     runner.meta, runner.curriculum = {}, cur
+    if init:
+        runner.load(init, load_cfg={"actor": True, "critic": True}, map_location=str(env.device))
     return env, runner
 
 
@@ -41,10 +46,11 @@ def main(argv=None) -> int:
     p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
     p.add_argument("--config", default=None, help="a train config file (as `warp-hand train --config`)")
     p.add_argument("--iterations", type=int, default=3)
+    p.add_argument("--init", default=None, help="a checkpoint whose networks act (default: untrained ones)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     wp.config.quiet = True
-    env, runner = build(a.device, a.num_envs, a.hand, a.config)
+    env, runner = build(a.device, a.num_envs, a.hand, a.config, a.init)
     from rsl_rl.utils.utils import find_nonfinite
 
     dev = torch.device(env.device)
@@ -102,7 +108,7 @@ def main(argv=None) -> int:
     per_it = {k: v / a.iterations for k, v in timers.items()}
     per_it["env step, not physics"] = per_it["env step (all)"] - per_it["physics (HandSim.step)"]
     substeps = steps * a.num_envs * env.sim.substeps
-    res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "steps_per_iteration": steps,
+    res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "init": a.init, "steps_per_iteration": steps,
            "substeps_per_step": env.sim.substeps, "iteration_s": free_s, "iteration_s_synchronized": timed_s,
            "phases_s": per_it,
            "env_substeps_per_s_training": substeps / free_s,
