@@ -7,7 +7,6 @@ A killed run resumes from latest.pt with --resume, curriculum lesson included.
 """
 from __future__ import annotations
 
-import dataclasses
 import json
 import os
 import time
@@ -15,6 +14,8 @@ from pathlib import Path
 
 import torch
 from rsl_rl.runners import OnPolicyRunner
+
+from warp_hand.envs.settings import check_settings
 
 from .config import default_config, load_overrides
 from .curriculum import ShapeCurriculum
@@ -92,6 +93,8 @@ def _check_fits(what: str, meta: dict, env) -> None:
 
 def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
     """A TorchScript policy file, checked to map (obs_dim,) to (num_actions,)."""
+    if not os.path.isfile(path):
+        raise CheckpointError(f"{name} policy {path!r} not found")
     try:
         policy = torch.jit.load(path, map_location="cpu")
     except Exception as exc:
@@ -125,15 +128,19 @@ def trained_env(path: str) -> dict:
         return {}
 
 
+def env_config_class(learner: str):
+    """The config class of a learner's environment."""
+    from warp_hand.envs.proactive import ProactiveConfig
+    from warp_hand.envs.reactive import ReactiveConfig
+    from warp_hand.envs.timing import TimingConfig
+
+    return {"reactive": ReactiveConfig, "proactive": ProactiveConfig, "timing": TimingConfig}[learner]
+
+
 def env_config(cls, overrides: dict | None, **given):
-    """cls(**given) with the config file's "env" overrides; unknown names are errors."""
-    known = {f.name for f in dataclasses.fields(cls)}
-    overrides = dict(overrides or {})
-    bad = sorted(set(overrides) - known)
-    if bad:
-        raise ValueError(f"unknown {cls.__name__} setting(s) {', '.join(bad)}; known: {', '.join(sorted(known))}")
-    overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
-    return cls(**{**given, **overrides})
+    """cls(**given) with the config file's "env" overrides; unknown names, wrong types and values out of range
+    are errors (warp_hand.envs.settings)."""
+    return cls(**{**given, **check_settings(cls, overrides)})
 
 
 def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
@@ -179,6 +186,10 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     # the checkpoints are checked before anything is written or built
     infos = read_checkpoint(resume, learner) if resume else None
     init_meta = read_checkpoint(init, learner)["meta"] if init else None
+    try:  # and so are the config file's env settings
+        check_settings(env_config_class(learner), cfg.env)
+    except ValueError as exc:
+        raise ValueError(f"config file {config!r}, \"env\": {exc}") from None
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):

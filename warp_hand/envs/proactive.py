@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -30,6 +31,7 @@ from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
 from .common import BatchedVecEnv
+from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("inside", "thumb", "outside", "distance", "steady")
 
@@ -74,6 +76,12 @@ class ProactiveConfig:
     seed: int = 0
     base_pos: tuple[float, float, float] = (0.0, 1.2, 0.0)
     extra: dict = field(default_factory=dict)
+    LIMITS: ClassVar[dict[str, Limit]] = {
+        "hand": HANDS, "decision_hz": Limit(0.0, 1000.0, lo_open=True), "episode_s": POSITIVE, "distance": RANGE,
+        "speed": Limit(0.0, ordered=True), "rot_z_deg": Limit(0.0, 180.0), "rot_x_deg": Limit(0.0, 180.0),
+        "approach_deg": Limit(0.0, 90.0), "action_strength_deg": POSITIVE, "max_distance": POSITIVE,
+        "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
+    """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
 class ActionTable:

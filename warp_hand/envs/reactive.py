@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -41,6 +42,7 @@ from ..arm import ArmFK, ArmSpec
 from ..objects import ObjectTable
 from ..scenarios import PALM_CENTRE
 from .common import BatchedVecEnv
+from .settings import NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("disp", "route", "forward", "palm_hit", "pos")
 ROUTE_POINTS = 5
@@ -86,6 +88,12 @@ class ReactiveConfig:
     start_pose_deg: tuple[float, ...] = (20.0, 0.0, -60.0, -90.0, 0.0, 0.0, 0.0)
     """Arm angles at reset (shoulder y, x, z, elbow y, z, wrist x, z): upper arm down, forearm forward."""
     seed: int = 0
+    LIMITS: ClassVar[dict[str, Limit]] = {
+        "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
+        "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
+        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "route_max": POSITIVE, "palm_half": POSITIVE,
+        "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
+    """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
 class ReactiveEnv(BatchedVecEnv):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -38,6 +39,7 @@ from .common import BatchedVecEnv
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
 from .proactive import observe as observe_proactive
 from .reactive import ReactiveConfig, ReactiveEnv
+from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("reactive", "proactive", "repos", "protime", "prosteady")
 Policy = Callable[[torch.Tensor], torch.Tensor]
@@ -75,6 +77,11 @@ class TimingConfig:
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
     after the object touched the palm may still catch it, and a proactive phase started beyond 24 cm ends on
     distance only once the object has come within 24 cm and left."""
+    LIMITS: ClassVar[dict[str, Limit]] = {
+        "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": POSITIVE, "start_window": RANGE,
+        "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
+        "proactive_start": Limit(choices=("now", "distance"))}
+    """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
 class TimingEnv(BatchedVecEnv):
