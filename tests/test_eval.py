@@ -21,7 +21,7 @@ def test_eval_writes_the_report_and_names_what_it_skipped(tmp_path):
     for v in heur.values():
         assert {"success", "held_s", "jerk", "tremble_per_s", "penetration_mm", "slip_mm"} <= set(v)
     ours = doc["configs"]["6.7 shipped: forward 0.65, distance-scaled, hit 5 + 25 r_forward"]
-    assert ours["all"]["episodes"] == 4
+    assert ours["all"]["episodes"] == 4 and 0.0 <= ours["all"]["arm_jitter_per_s"] <= 60.0  # at most every tick
     assert "reactive_forward05.pt" in doc["skipped"]["6.7 forward 0.5"]
     report = (out / "REPORT.md").read_text()
     assert "## 6.7" in report and "Thesis:" in report and "skipped forward 0.5" in report

@@ -3,7 +3,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from warp_hand.evaluation import _jerk, _penetration, _tremble, summarize
+from warp_hand.evaluation import ARM_STILL_RAD, _jerk, _penetration, _tremble, arm_jitter, summarize
 
 
 def test_jerk_of_a_cubic_is_six_times_its_coefficient():
@@ -74,3 +74,18 @@ def test_summarize_means_per_shape_and_ignores_missing_values():
     assert s["cube"]["first_contact_s"] is None  # no value at all
     assert s["all"]["episodes"] == 3 and np.isclose(s["all"]["success"], 2 / 3)
     assert "capsule" not in s
+
+
+def test_arm_jitter_counts_direction_reversals_per_joint_and_second():
+    """Counted by hand, at 0.1 s ticks, one joint per env. Env 0 moves up, down, up, a wobble below
+    ARM_STILL_RAD (still), still, down, down: reversals at ticks 2, 3 and 6 (the still ticks between an up and
+    a down do not hide the reversal), so 3 over 0.7 s. Env 1 moves up, stays, moves up, then its episode ends
+    (NaN): no reversal over 0.3 s."""
+    d = 0.01  # rad, above ARM_STILL_RAD (0.1 degree = 0.0017 rad)
+    q0 = np.concatenate([[0.0], np.cumsum([d, -d, d, 0.2 * ARM_STILL_RAD, 0.0, -d, -d])])
+    q1 = np.array([0.0, d, d, 2 * d] + [np.nan] * 4)
+    q = np.stack([q0, q1], axis=1)[:, :, None]  # (ticks + 1, env, joints)
+    assert np.allclose(arm_jitter(q, 0.1), [3 / 0.7, 0.0])
+    # two joints: the rate is per joint (env 0's reversals on one joint, the other still)
+    q2 = np.concatenate([q[:, :1], np.zeros_like(q[:, :1])], axis=2)
+    assert np.allclose(arm_jitter(q2, 0.1), [3 / 0.7 / 2])

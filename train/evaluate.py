@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from warp_hand.evaluation import play_rounds
+from warp_hand.evaluation import arm_jitter, play_rounds
 
 from .curriculum import ShapeCurriculum
 from .run import load_policy, make_env
@@ -38,15 +38,20 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
     flag = SUCCESS[learner]
     count = np.zeros(4, dtype=int)
     wins = np.zeros(4, dtype=int)
-    angles = []
+    angles, jitters = [], []
     for steps in play_rounds(env, act, episodes, max_steps):
         ok = np.zeros(num_envs, bool)
         angle = np.full(num_envs, np.nan)
-        for _, new in steps:
+        if learner == "reactive":  # every episode starts in the start pose
+            arm_q = [np.tile(np.radians(env.cfg.start_pose_deg), (num_envs, 1))]
+        for live, new in steps:
             hit = new & env.last_flags[flag].cpu().numpy()
             ok |= hit
-            if learner == "reactive":  # off head-on at the palm hit [deg] (Section 6.7)
+            if learner == "reactive":  # off head-on at the palm hit [deg] (Section 6.7), the arm's jitter
                 angle = np.where(hit, 180.0 - env.last_angle.cpu().numpy(), angle)
+                arm_q.append(np.where(live[:, None], env.q.cpu().numpy(), np.nan))
+        if learner == "reactive":
+            jitters.append(arm_jitter(np.array(arm_q), env.dt))
         shapes = _shapes(env, learner).cpu().numpy()  # the round's throws (no auto-reset within a round)
         angles.append(angle[ok])
         count += np.bincount(shapes, minlength=4)
@@ -57,6 +62,7 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
            "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
     if learner == "reactive":
         a = np.concatenate(angles)
+        res["arm_jitter_per_s"] = float(np.concatenate(jitters).mean())
         res["hit_angle_off_head_on_deg"] = {"mean": float(a.mean()) if len(a) else None,
                                             "median": float(np.sort(a)[(len(a) - 1) // 2]) if len(a) else None}
     return res
@@ -78,12 +84,29 @@ def main(argv=None) -> int:
     p.add_argument("--reactive-policy", default=None)
     p.add_argument("--proactive-policy", default=None)
     a = p.parse_args(argv)
+    if a.episodes < 1 or a.num_envs < 1:
+        p.error("--episodes and --num-envs must be at least 1")
+    try:
+        env = json.loads(a.env) if a.env else None
+    except json.JSONDecodeError as exc:
+        p.error(f"--env is not valid JSON: {exc}")
+    if env is not None and not isinstance(env, dict):
+        p.error("--env must be a JSON object of settings")
     import warp as wp
 
+    from warp_hand.cli import _device_ok
+
+    from .run import CheckpointError
+
+    err = _device_ok(a.device)
+    if err:
+        p.error(err)
     wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines
-    res = evaluate(a.learner, a.policy, a.num_envs, a.episodes, a.device, a.hand, a.seed,
-                   json.loads(a.env) if a.env else None,
-                   {"reactive": a.reactive_policy, "proactive": a.proactive_policy})
+    try:
+        res = evaluate(a.learner, a.policy, a.num_envs, a.episodes, a.device, a.hand, a.seed, env,
+                       {"reactive": a.reactive_policy, "proactive": a.proactive_policy})
+    except (ValueError, CheckpointError) as exc:
+        p.error(str(exc))
     print(json.dumps(res, indent=1))
     return 0
 

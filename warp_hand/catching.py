@@ -16,6 +16,7 @@ import numpy as np
 import torch
 
 from .envs.timing import TimingConfig, TimingEnv
+from .evaluation import arm_jitter
 
 SHAPES = ("sphere", "cube", "capsule", "prism")
 
@@ -151,6 +152,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     end_ms = np.full(n, -1)
     re_start, pro_start = np.full(n, -1), np.full(n, -1)
     obs = env.get_observations()["policy"]
+    arm_q = [env.reactive_env.q.cpu().numpy().copy()]  # per tick, NaN once an env's episode has ended
     wall0, ms0 = time.perf_counter(), 0
     for tick in range(env.max_episode_length):
         if tick == 1:  # the real-time factor leaves out the first tick (recording the CPU launches, the
@@ -164,6 +166,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
         re_on, pro_on = env.re_on.cpu().numpy(), env.pro_on.cpu().numpy()
         re_start[(re_on & ~was_re) & (re_start < 0)] = rec.ms
         pro_start[(pro_on & ~was_pro) & (pro_start < 0)] = rec.ms
+        arm_q.append(np.where(ended[:, None], np.nan, env.reactive_env.q.cpu().numpy()))
         d = done.cpu().numpy() & ~ended
         caught[d] = env.last_flags["held_at_end"].cpu().numpy()[d]
         end_ms[d] = rec.ms
@@ -176,13 +179,15 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     wall = time.perf_counter() - wall0
     env.sim.observer = None
     end_ms[~ended] = rec.ms
+    jitter = arm_jitter(np.array(arm_q), env.tick)
     results = []
     for i, th in enumerate(throws):
         results.append({
             **th.describe(), "start_velocity_m_s": [round(float(x), 4) for x in vel0[i]],
             "caught": bool(caught[i]), "episode_end_s": float(end_ms[i]) / 1000.0, "ended": bool(ended[i]),
             "reactive_start_s": _seconds(re_start[i]), "proactive_start_s": _seconds(pro_start[i]),
-            "first_contact_s": _seconds(rec.first_contact_ms[i]), "held_s": float(rec.contact_ms[i]) / 1000.0})
+            "first_contact_s": _seconds(rec.first_contact_ms[i]), "held_s": float(rec.contact_ms[i]) / 1000.0,
+            "arm_jitter_per_s": float(jitter[i])})
     return {"results": results, "frames": rec.arrays(), "sim_s": rec.ms / 1000.0, "wall_s": wall,
             "real_time_factor": (rec.ms - ms0) / 1000.0 / max(wall, 1e-9), "env": env}
 

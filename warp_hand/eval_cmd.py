@@ -188,7 +188,8 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
                      env_overrides=_train_env(folder, opt["file"]) or None)
         out = {s: {"episodes": v["episodes"], "success": v["success"]} for s, v in r["per_shape"].items()}
         out["all"] = {"episodes": r["episodes"], "success": r["success"],
-                      "hit_angle_off_head_on_deg": r["hit_angle_off_head_on_deg"]["mean"]}
+                      "hit_angle_off_head_on_deg": r["hit_angle_off_head_on_deg"]["mean"],
+                      "arm_jitter_per_s": r["arm_jitter_per_s"]}
         return out
     # the whole pipeline (6.6)
     from .catching import make_throws, run_catches
@@ -200,7 +201,7 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
     rows = [{"shape": r["shape"], "success": float(r["caught"]), "held_s": r["held_s"],
              "first_contact_s": r["first_contact_s"] if r["first_contact_s"] is not None else float("nan"),
              "slip_mm": float("nan"), "jerk": float("nan"), "tremble_per_s": float("nan"),
-             "penetration_mm": float("nan")} for r in run["results"]]
+             "penetration_mm": float("nan"), "arm_jitter_per_s": r["arm_jitter_per_s"]} for r in run["results"]]
     return summarize(rows)
 
 
@@ -271,8 +272,10 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
                 lines.append(f"- skipped {k[len(sec) + 1:]}: {why}")
         if rows:
             cols = ["success", "held_s", "first_contact_s", "slip_mm", "jerk", "tremble_per_s", "penetration_mm"]
+            if sec == "6.6":  # the finger metrics are measured in the proactive environment only
+                cols = ["success", "held_s", "first_contact_s", "arm_jitter_per_s"]
             if sec == "6.7":
-                cols = ["success", "hit_angle_off_head_on_deg"]
+                cols = ["success", "hit_angle_off_head_on_deg", "arm_jitter_per_s"]
             lines += ["", "| configuration | shape | episodes | " + " | ".join(cols) + " |",
                       "|---|---|---:|" + "---:|" * len(cols)]
             for k, per in rows.items():

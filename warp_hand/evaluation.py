@@ -9,9 +9,12 @@ Per episode (one per env and round, the same throws for every brain at a given s
 - penetration_mm: deepest overlap of two finger bones of different fingers (exact capsule-capsule distance;
   the simulation has no finger-finger collision, as in the thesis).
 Decisions are 40 ms apart (25 Hz), so jerk and trembling are measured at that rate.
+Where the arm moves (the whole pipeline, the reactive brain): arm_jitter_per_s (arm_jitter), direction
+reversals of the arm's joints per joint and second, at the arm's 60 Hz ticks.
 """
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -20,7 +23,10 @@ from .rotations import quat_to_matrix
 from .scenarios import PALM_CENTRE
 
 SHAPES = ("sphere", "cube", "capsule", "prism")
-METRICS = ("success", "held_s", "first_contact_s", "slip_mm", "jerk", "tremble_per_s", "penetration_mm")
+METRICS = ("success", "held_s", "first_contact_s", "slip_mm", "jerk", "tremble_per_s", "penetration_mm",
+           "arm_jitter_per_s")
+ARM_STILL_RAD = math.radians(0.1)
+"""An arm joint that moves less than this in a tick counts as still for arm_jitter (neither direction)."""
 
 
 def _chain_of_bone(spec) -> np.ndarray:
@@ -73,6 +79,23 @@ def _tremble(q: np.ndarray, qd: np.ndarray, dt: float) -> np.ndarray:
         flips = (np.sign(qd[1:]) * np.sign(qd[:-1]) < 0).sum(0).sum(1)
     steps = np.isfinite(q[:, :, 0]).sum(0)
     return flips / np.maximum(steps * dt, dt) / q.shape[2]
+
+
+def arm_jitter(q: np.ndarray, dt: float) -> np.ndarray:
+    """Direction reversals of the arm joints per joint and second of episode, per env: q (ticks + 1, env,
+    joints) [rad] at dt apart, NaN after the env's episode ended. A joint reverses when it moves (at least
+    ARM_STILL_RAD in a tick) against its last move; still ticks in between do not reset the direction."""
+    dq = np.diff(q, axis=0)
+    with np.errstate(invalid="ignore"):
+        step = np.where(np.abs(dq) >= ARM_STILL_RAD, np.sign(dq), 0.0)
+    last = np.zeros(q.shape[1:])
+    flips = np.zeros(q.shape[1:])
+    for cur in step:
+        moving = cur != 0
+        flips += moving & (last != 0) & (cur != last)
+        last = np.where(moving, cur, last)
+    ticks = np.isfinite(dq[:, :, 0]).sum(0)
+    return flips.sum(1) / np.maximum(ticks * dt, dt) / q.shape[2]
 
 
 def play_rounds(env, act, episodes: int, max_steps: int = 100_000):
@@ -144,7 +167,8 @@ def proactive_metrics(env, policy, episodes: int) -> dict:
         for e in range(n):
             rows.append({"shape": SHAPES[shape[e]], "success": float(ok[e]), "held_s": held_steps[e] * dt,
                          "first_contact_s": first[e], "slip_mm": slip[e] * 1e3, "jerk": jerk[e],
-                         "tremble_per_s": tremble[e], "penetration_mm": pen[e] * 1e3})
+                         "tremble_per_s": tremble[e], "penetration_mm": pen[e] * 1e3,
+                         "arm_jitter_per_s": float("nan")})
     return summarize(rows)
 
 
@@ -156,6 +180,6 @@ def summarize(rows: list[dict]) -> dict:
             continue
         out[name] = {"episodes": len(sel)}
         for m in METRICS:
-            v = np.array([r[m] for r in sel], float)
+            v = np.array([r.get(m, np.nan) for r in sel], float)
             out[name][m] = float(np.nanmean(v)) if np.isfinite(v).any() else None
     return out
