@@ -63,6 +63,19 @@ def test_both_brains_of_a_section_get_the_trained_brains_throws(tmp_path):
                                             f"{want['approach_deg']:g} deg of the palm normal"}
 
 
+def test_6_6_video_shows_both_meta_brains_on_the_same_throw(tmp_path):
+    """The pipeline side by side (Figures 6.14, 6.15): one MP4 of two catch renderings joined left and right."""
+    import imageio.v3 as iio
+    import numpy as np
+
+    out = tmp_path / "o"
+    assert main(["eval", "--throws", "1", "--only", "6.6", "--videos", "1", "--out", str(out)]) == 0
+    frames = iio.imread(out / "videos" / "6.6_sphere_0.mp4")
+    assert frames.shape[1:] == (720, 2 * 960, 3) and len(frames) > 10
+    assert not np.array_equal(frames[len(frames) // 2, :, :960], frames[len(frames) // 2, :, 960:])  # two titles
+    assert "(videos/6.6_sphere_0.mp4)" in (out / "REPORT.md").read_text()
+
+
 def test_6_5_puts_both_hands_on_the_skeleton_brains_throws(tmp_path):
     """6.5 compares the hands on the same throws, each with its own brain: without proactive_soft_thesis.pt it is
     skipped and names the file; with one (here the shipped soft brain under that name, trained on other throws)

@@ -142,6 +142,21 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
             render_side_by_side(str(video_dir / name), tuple(envs), tuple(clips), tuple(titles))
             print(f"eval: video {name}")
             made.setdefault(sec, []).append(name)
+    needs = ("reactive", "proactive_soft", "timing")
+    folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), None)
+    if folder is not None and (not only or "6.6" in only):  # Figures 6.14 and 6.15: a sphere, a capsule
+        from .catching import make_throws
+        from .pipeline_video import render_meta_pair
+
+        for k in range(a.videos):
+            shape = SHAPES[(0, 2)[k % 2]]
+            name = f"6.6_{shape}_{k}.mp4"
+            # a throw whose target lies 30 cm or more in front of the shoulders, as in the thesis's figures (the
+            # camera looks from the front; a lob that passes over the shoulder takes the hand behind the torso)
+            throw = next(t for t in make_throws(64, a.seed + k, shape=shape) if t.target[2] >= 0.3)
+            render_meta_pair(str(video_dir / name), throw, folder, a.device, a.seed + k)
+            print(f"eval: video {name}")
+            made.setdefault("6.6", []).append(name)
     return made
 
 
@@ -290,8 +305,8 @@ def _report(a, results: dict, skipped: dict, plots: list[str], videos: dict) -> 
             lines += ["", "Side by side on the same throw (left, right as titled in the video):", ""]
             lines += [f"- [videos/{v}](videos/{v})" for v in videos[sec]]
         lines.append("")
-    lines += ["Videos: 6.3-6.5 side by side in `videos/` (`--videos K` per section); the whole pipeline of 6.6 "
-              "with `warp-hand catch --meta trained|heuristic` on the same `--seed`."]
+    lines += ["Videos: side by side in `videos/` (`--videos K` per section): 6.3-6.5 two proactive brains on the "
+              "same throw, 6.6 the whole pipeline with the trained (left) and the heuristic (right) meta brain."]
     if plots:
         lines += ["", *[f"![{p}]({p})" for p in plots]]
     return "\n".join(lines) + "\n"
