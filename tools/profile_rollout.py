@@ -10,7 +10,8 @@ the policy's act(), the environment step split into the physics (HandSim.step, t
 the step (actions, rewards, finiteness check, resets, observations, extras), rsl-rl's NaN check, storage,
 logging, and the PPO update. The first iteration compiles and captures, so it is left out of both.
 --init loads a trained checkpoint's networks (as `warp-hand train --init`): a brain that holds the object keeps
-it in contact with the hand, which costs the physics more than the bounces of an untrained one.
+it in contact with the hand, where an untrained one lets it bounce off, and the physics does contact work only
+where there is contact.
 """
 from __future__ import annotations
 
