@@ -153,7 +153,8 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
             name = f"6.6_{shape}_{k}.mp4"
             # a throw whose target lies 30 cm or more in front of the shoulders, as in the thesis's figures (the
             # camera looks from the front; a lob that passes over the shoulder takes the hand behind the torso)
-            throw = next(t for t in make_throws(64, a.seed + k, shape=shape) if t.target[2] >= 0.3)
+            throws = make_throws(64, a.seed + k, shape=shape)
+            throw = next((t for t in throws if t.target[2] >= 0.3), throws[0])
             render_meta_pair(str(video_dir / name), throw, folder, a.device, a.seed + k)
             print(f"eval: video {name}")
             made.setdefault("6.6", []).append(name)
