@@ -33,6 +33,16 @@ def shape_sdf(shape: int, size: wp.vec3, p: wp.vec3):
 
 
 @wp.func
+def shape_bound(shape: int, size: wp.vec3):
+    """Radius [m] of a sphere about the shape's centre that holds the whole shape."""
+    if shape == SPHERE:
+        return size[0]
+    if shape == CAPSULE:
+        return size[0] + size[1]
+    return wp.length(size)
+
+
+@wp.func
 def shape_sdf_grad(shape: int, size: wp.vec3, p: wp.vec3):
     """Outward unit normal (gradient of shape_sdf) at local point p."""
     if shape == SPHERE:

@@ -11,7 +11,7 @@ over points there keeps the sum in a fixed order: deterministic on the GPU too).
 """
 import warp as wp
 
-from .geometry import shape_sdf, shape_sdf_grad
+from .geometry import shape_bound, shape_sdf, shape_sdf_grad
 
 
 @wp.func
@@ -71,6 +71,11 @@ def soft_predict(
     soft_rest_out[e, i] = xr
     soft_vpred_out[e, i] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
     soft_force_out[e, i] = wp.vec3()
+    rel = x - obj_pos_in[e]
+    reach = shape_bound(obj_shape[e], obj_size[e]) + point_radius + 0.001  # 1 mm beyond any contact
+    if wp.dot(rel, rel) > reach * reach:  # far from the object: no contact, skip the shape's distance
+        soft_pen_out[e, i] = 0.0
+        return
     oq = obj_rot_in[e]
     xl = wp.quat_rotate(wp.quat_inverse(oq), x - obj_pos_in[e])
     pen = point_radius - shape_sdf(obj_shape[e], obj_size[e], xl)

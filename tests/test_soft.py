@@ -210,3 +210,44 @@ def test_energy_after_a_reset_counts_the_springs_of_the_new_pose():
         sim.step()
     reset_all(sim, np.zeros(model.num_links), WRIST + 0.3, away, obj_far, np.zeros(3))
     assert sim.energy()[0] == pytest.approx(fresh_energy(), abs=1e-4)
+
+
+def test_point_overlaps_match_trimesh_signed_distance():
+    """Each soft point's overlap with the object (soft_pen: point radius minus the point's distance to the
+    shape, 0 where apart) against trimesh's signed distance to a mesh of the shape, for all four shapes placed
+    into the resting palm layer at random orientations: the points the kernel counts as touching, and their
+    overlap, agree to the meshes' tessellation. This covers the kernel's skip of points beyond the object's
+    bounding sphere (it must not lose a touching point, e.g. near a cube's corners)."""
+    rng = np.random.default_rng(7)
+    model = HandBuilder("soft").finalize(4, "cpu")
+    model.set_object_shapes([0, 1, 2, 3])
+    sim = HandSim(model, substeps=1)
+    rest = settle_hand(sim)  # env 0's points; every env has the same hand at rest
+    table, rp = model.objects.shapes, model.params.point_radius
+    centre = rest[np.argmax(rest[:, 1])]  # a point on top of the palm-up layer
+    obj_pos = np.array([centre + rng.normal(0, 0.01, 3) for _ in range(4)])
+    q = rng.normal(size=(4, 4))
+    obj_rot = q / np.linalg.norm(q, axis=1, keepdims=True)
+    reset_all(sim, np.zeros(model.num_links), (0.0, 1.0, 0.0), PALM_UP, obj_pos, [0.0, 0.0, 0.0], obj_rot=obj_rot)
+    pts = sim.state.soft_pos.numpy().copy()
+    sim.step()
+    got = sim.derived.soft_pen.numpy()
+    for e, shape in enumerate(table[:4]):
+        size = np.asarray(shape.size, float)
+        if shape.name == "sphere":
+            mesh = trimesh.creation.icosphere(subdivisions=4, radius=size[0])
+        elif shape.name == "capsule":  # trimesh's capsule runs along z; ours along y
+            mesh = trimesh.creation.capsule(height=2 * size[1], radius=size[0], count=[48, 48])
+            mesh.apply_transform(trimesh.transformations.rotation_matrix(-math.pi / 2, [1, 0, 0]))
+        else:  # cube and prism: boxes of half extents size
+            mesh = trimesh.creation.box(extents=2 * size)
+        R = quat_to_matrix(obj_rot[e])
+        local = (pts[e] - obj_pos[e]) @ R  # world -> object frame
+        _, dist, _ = trimesh.proximity.closest_point_naive(mesh, local)  # distance to the surface
+        inside = ((local[:, None, :] - mesh.triangles[None, :, 0]) * mesh.face_normals[None]).sum(-1).max(1) < 0
+        sd = np.where(inside, -dist, dist)  # convex: inside all face planes
+        want = np.maximum(rp - sd, 0.0)
+        clear = np.abs(rp - sd) > 3e-4  # away from the contact threshold by more than the tessellation
+        assert (want[clear] > 0).sum() >= 5, f"{shape.name}: too few touching points for a check"
+        assert np.array_equal(got[e][clear] > 0, want[clear] > 0), shape.name
+        assert np.abs(got[e] - want).max() < 3e-4, shape.name
