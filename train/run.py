@@ -263,7 +263,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             return {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
                     "env_steps": steps_per_it * done_its * size, "wall_s": wall, "rank": rank}
     runner.save(str(out_dir / f"model_{runner.current_learning_iteration}.pt"))
-    runner.export_policy_to_jit(str(out_dir), "policy.pt")
+    runner.export_policy_to_jit(str(out_dir), "policy.pt.part")  # written, then renamed: never half a file
+    os.replace(out_dir / "policy.pt.part", out_dir / "policy.pt")
     summary = {**meta, "iterations": runner.current_learning_iteration + 1, "start_iteration": start_it,
                "env_steps": steps_per_it * done_its * size, "wall_s": wall,
                "curriculum": curriculum.state_dict() if curriculum else None}
