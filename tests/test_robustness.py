@@ -136,6 +136,8 @@ def test_longrun_counts_episodes_and_reports_an_injected_fault():
     clean = run(env, episodes=16, energy_every=5)
     assert clean["ok"] and clean["episodes"] >= 16 and clean["nonfinite_resets"] == 0
     assert clean["energy_samples"] > 0 and 0.0 < clean["energy_p50"] <= clean["energy_max"]
+    short = run(env, episodes=8, energy_every=1000)  # fewer steps than the interval: the first and last
+    assert short["steps"] < 1000 and short["energy_samples"] == 2 * 8
     vel = env.sim.state.obj_vel.numpy()
     vel[3] = np.nan
     env.sim.state.obj_vel.assign(wp.array(vel, dtype=wp.vec3, device="cpu"))

@@ -9,8 +9,8 @@ environment. Counted:
 - object_speed_max: the fastest object seen at any step [m/s] (thrown below 7.5 m/s, it falls to about 9
   after a miss; above 15 counts as a fault);
 - energy_max / energy_p50: kinetic + gravitational + soft-spring energy of the hand and object [J], sampled
-  every --energy-every steps over all envs (HandSim.energy); a maximum above 3 times the median counts as a
-  fault (an unstable integrator grows without bound).
+  after the first step, every --energy-every steps and after the last, over all envs (HandSim.energy); a
+  maximum above 3 times the median counts as a fault (an unstable integrator grows without bound).
 
     warp-hand longrun [--episodes 10000] [--envs reactive,proactive,timing] [--num-envs 4096] [--hand soft]
                       [--device cuda] [--json FILE] [--seed 0]
@@ -70,11 +70,13 @@ def run(env, episodes: int, seed: int = 0, energy_every: int = 25, progress=None
         ended += n_done
         vel = wp.to_torch(sim.state.obj_vel) if sim is not None else env.obj_vel  # the reactive env: torch
         speed_max = max(speed_max, float(torch.linalg.norm(vel, dim=1).max()))
-        if sim is not None and steps % energy_every == 0:
+        if sim is not None and (steps == 1 or steps % energy_every == 0):
             energies.append(sim.energy())
         if progress is not None:
             progress(min(n_done, max(episodes - (ended - n_done), 0)))
     wall = time.perf_counter() - t0
+    if sim is not None and steps % energy_every != 0:  # and the end, so that a short run has samples too
+        energies.append(sim.energy())
     res = {"episodes": ended, "steps": steps, "env_steps": steps * env.num_envs, "num_envs": env.num_envs,
            "wall_s": round(wall, 2), "nonfinite_resets": int(resets), "nonfinite_outputs": nonfinite_out,
            "object_speed_max": round(speed_max, 3)}
