@@ -177,6 +177,7 @@ def proactive_sample(
     rot_z: float,
     rot_x: float,
     approach: float,
+    aim: float,
     gravity: wp.vec3,
     # out: reset buffers and the env's object
     mask_out: wp.array(dtype=int),
@@ -195,7 +196,8 @@ def proactive_sample(
     U(-rot_z, rot_z) and its x axis by U(-rot_x, rot_x) from the catching pose (fingers up, palm
     facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal (approach 0)
     or on a direction drawn uniformly from the cone of half-angle `approach` [rad] about it, thrown at
-    speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre."""
+    speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre, or with aim > 0 a point drawn
+    uniformly from the disc of radius aim [m] about it in the palm's plane."""
     e = wp.tid()
     mask_out[e] = done[e]
     if done[e] == 0:
@@ -228,6 +230,11 @@ def proactive_sample(
     axis = wp.normalize(wp.vec3(wp.randf(state) - 0.5, wp.randf(state) - 0.5, wp.randf(state) - 0.5) + wp.vec3(1e-3))
     obj_rot_out[e] = wp.quat_from_axis_angle(axis, 6.2831853 * wp.randf(state))
     obj_omega_out[e] = wp.vec3(wp.randf(state) - 0.5, wp.randf(state) - 0.5, wp.randf(state) - 0.5) * 4.0
+    if aim > 0.0:  # (drawn last, so that aim 0 keeps the random stream of the throws above)
+        r = aim * wp.sqrt(wp.randf(state))
+        phi_aim = 6.2831853 * wp.randf(state)
+        target = palm + wp.quat_rotate(q, wp.vec3(r * wp.cos(phi_aim), r * wp.sin(phi_aim), 0.0))
+        obj_vel_out[e] = (target - start) / t - gravity * (0.5 * t)
 
 
 @wp.kernel

@@ -172,6 +172,32 @@ def test_approach_cone_throws_fly_to_the_palm_from_inside_the_cone():
     assert np.abs(default[:, :2]).max() < 1e-5
 
 
+def test_aim_offset_spreads_the_arrivals_over_a_disc_in_the_palm_plane():
+    """aim_offset > 0: each ballistic path passes through a point of the palm's plane (the hand frame's x-y plane
+    through the palm centre) at most aim_offset from the centre, filling the disc (uniform by area: the median
+    radius is about 0.71 aim_offset); the start points are those of aim 0 (the same random draws first)."""
+    from warp_hand.rotations import quat_to_matrix
+    from warp_hand.scenarios import PALM_CENTRE
+
+    n, aim = 512, 0.05
+    env = make(n=n, hand="skeleton", approach_deg=40.0, speed=(4.0, 6.0), aim_offset=aim)
+    ref = make(n=n, hand="skeleton", approach_deg=40.0, speed=(4.0, 6.0))
+    c = env.cfg
+    palm = np.asarray(c.base_pos) + np.asarray(PALM_CENTRE)
+    start, vel = env._obj[0].numpy().astype(float), env._obj[2].numpy().astype(float)
+    assert np.array_equal(start, ref._obj[0].numpy().astype(float))
+    normal = np.array([quat_to_matrix(q)[:, 2] for q in env._wrist_rot.numpy()])  # palm normal, world
+    g = np.array([0.0, -9.81, 0.0])
+    ts = np.linspace(0.0, 0.1, 4001)  # the first crossing of the palm plane, on the ballistic path
+    pos = start[:, None] + vel[:, None] * ts[None, :, None] + 0.5 * g * ts[None, :, None] ** 2
+    height = ((pos - palm) * normal[:, None]).sum(-1)
+    k = np.argmax(height <= 0.0, axis=1)
+    assert np.all(height[np.arange(n), k] <= 0.0)
+    r = np.linalg.norm(pos[np.arange(n), k] - palm, axis=1)
+    assert r.max() < aim + 2e-3 and r.max() > 0.9 * aim
+    assert 0.6 * aim < np.median(r) < 0.8 * aim
+
+
 def test_touch_latch_observes_contacts_between_decisions():
     """With touch_latch the sensors read 1 for any touch during the 40 substeps before a decision; without
     it, only the touch at the decision instant. The same throws with the same actions: the latched readings

@@ -58,6 +58,10 @@ class ProactiveConfig:
     """0: the object flies along the palm normal (the thesis: "facing the palm"); > 0: from a direction drawn
     uniformly from the cone of this half-angle about the normal (our addition, to train for the directions
     the reactive brain leaves in the whole pipeline)."""
+    aim_offset: float = 0.0
+    """0 (the thesis): every throw aims at the palm centre. > 0: at a point drawn uniformly from the disc of this
+    radius [m] about it in the palm's plane. In the whole pipeline the objects cross the palm plane a median 5.0
+    cm from the palm centre (10th-90th percentile 1.7-11.4 cm; session 6, 256 throws, shipped brains)."""
     touch_latch: bool = False
     """False (the thesis): the touch sensors are observed as they are at the decision instant. True: a sensor
     reads 1 if it touched the object at any substep since the last decision (an impact on the skeleton hand
@@ -79,8 +83,8 @@ class ProactiveConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "decision_hz": Limit(0.0, 1000.0, lo_open=True), "episode_s": POSITIVE, "distance": RANGE,
         "speed": Limit(0.0, ordered=True), "rot_z_deg": Limit(0.0, 180.0), "rot_x_deg": Limit(0.0, 180.0),
-        "approach_deg": Limit(0.0, 90.0), "action_strength_deg": POSITIVE, "max_distance": POSITIVE,
-        "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
+        "approach_deg": Limit(0.0, 90.0), "aim_offset": Limit(0.0, 0.2), "action_strength_deg": POSITIVE,
+        "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -230,7 +234,7 @@ class ProactiveEnv(BatchedVecEnv):
                   inputs=[c.seed, self._episode, self._done, self._allowed, len(c.shapes), self._shape_size,
                           self._shape_mass, self._shape_inertia, wp.vec3(*c.base_pos), wp.vec3(*PALM_CENTRE),
                           c.distance[0], c.distance[1], c.speed[0], c.speed[1], math.radians(c.rot_z_deg),
-                          math.radians(c.rot_x_deg), math.radians(c.approach_deg), m.gravity],
+                          math.radians(c.rot_x_deg), math.radians(c.approach_deg), c.aim_offset, m.gravity],
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
