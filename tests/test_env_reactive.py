@@ -150,3 +150,24 @@ def test_a_palm_hit_pays_more_head_on():
         assert abs(float(reward[0]) - (steps + c.palm_hit_reward + c.hit_forward_bonus * got)) < 1e-4
         rewards[name] = float(reward[0])
     assert rewards["head-on"] > rewards["side"] + 15.0
+
+
+def test_hit_centre_bonus_pays_for_hits_near_the_palm_centre():
+    """hit_centre_bonus: the hit's reward grows by bonus x max(0, 1 - offset / 8 cm), offset the object centre's
+    distance from the palm centre in the palm's plane; a head-on hit at the centre and one 4 cm off it, same
+    speed: the difference is bonus x 0.5 (the step terms differ only by the palm-forward term, equal here)."""
+    got = {}
+    for off in (0.0, 0.04):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_centre_bonus=10.0))
+        env.g = torch.zeros(3)
+        palm, normal = env._palm()
+        side = torch.nn.functional.normalize(torch.cross(normal, env._wrist_R[:, :, 0], dim=1), dim=1)
+        aim = palm + side * off  # in the palm's plane (side is perpendicular to the normal)
+        env.obj_pos[:] = aim + normal * 0.02
+        env.obj_vel[:] = -normal * 0.5  # along the normal: the offset stays as it is until the hit
+        assert abs(float(env.hit_offset()[0]) - off) < 1e-5
+        _, reward, done, extras = env.step(torch.zeros(1, 7))
+        assert bool(env.last_flags["palm_hit"][0])
+        log = extras["log"]
+        got[off] = float(reward[0]) - 0.65 * float(log["/reward/forward"]) - 0.35 * float(log["/reward/route"])
+    assert abs((got[0.0] - got[0.04]) - 10.0 * 0.5) < 1e-3

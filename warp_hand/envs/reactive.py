@@ -81,6 +81,10 @@ class ReactiveConfig:
     head-on on average, and in the whole pipeline 22% of the objects reach the proactive brain from behind the
     palm; 5 + 25 r_forward gives 91.5% hits at 35 degrees, and 1% from behind. 10 r_forward alone (no flat
     part) made dodging pay more than hitting: 37% hits."""
+    hit_centre_bonus: float = 0.0
+    """Ours (session 6; 0: off): a palm hit pays hit_centre_bonus x max(0, 1 - offset / 8 cm) more, offset the
+    object centre's distance from the palm centre in the palm's plane at the hit. The proactive brain is trained
+    on throws at the palm centre and holds fewer off it (ProactiveConfig.aim_offset)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -91,7 +95,8 @@ class ReactiveConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
-        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "route_max": POSITIVE, "palm_half": POSITIVE,
+        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
+        "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -166,6 +171,8 @@ class ReactiveEnv(BatchedVecEnv):
         terms = self._rewards(moved, palm, normal)
         w = c.weights
         hit_value = c.palm_hit_reward + c.hit_forward_bonus * terms[:, 2]
+        if c.hit_centre_bonus:
+            hit_value = hit_value + c.hit_centre_bonus * (1.0 - self.hit_offset() / 0.08).clamp(min=0.0)
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
@@ -244,6 +251,11 @@ class ReactiveEnv(BatchedVecEnv):
     def reachable_ahead(self) -> torch.Tensor:
         """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
         return self._flight()[2].any(dim=1)
+
+    def hit_offset(self) -> torch.Tensor:
+        """The object centre's distance [m] from the palm centre in the palm's plane (env,), at the current pose."""
+        local = ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
+        return local[:, :2].norm(dim=1)
 
     def _palm_hit(self) -> torch.Tensor:
         """The object overlaps the palm plate: its distance to the plate is below its bounding radius
