@@ -19,6 +19,7 @@ for arm in $ARMS; do
   if [ "$mode" = "--resume" ]; then start=(--resume "/tmp/runs/$name/latest.pt")
   else start=(--init "$init" --curriculum 0,0,0); fi
   RUN=$name bash tools/device_train.sh "$minutes" proactive --hand soft --num-envs 4096 --seed 0 --config "$cfg" \
+    --max-iterations 100000 \
     "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
 done
 wait
