@@ -77,7 +77,7 @@ def soft_predict(
         soft_pen_out[e, i] = 0.0
         return
     oq = obj_rot_in[e]
-    xl = wp.quat_rotate(wp.quat_inverse(oq), x - obj_pos_in[e])
+    xl = wp.quat_rotate(wp.quat_inverse(oq), rel)
     pen = point_radius - shape_sdf(obj_shape[e], obj_size[e], xl)
     soft_pen_out[e, i] = wp.max(pen, 0.0)
     if pen > 0.0:

@@ -9,10 +9,8 @@ set -uo pipefail
 OUT=${OUT:-/tmp/out}
 INIT=${INIT:-runs/s6_soft_thesis/latest.pt}
 CFG=train/configs/proactive_std01.json  # the thesis's throws, the checkpoint's training config
-bash .devpkgs/b/install.sh > "$OUT/install.txt" 2>&1
-python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$OUT/install.txt" 2>&1
-export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
-for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done  # the package layout of an installed warp-hand
+source tools/device_env.sh
+device_install "$OUT/install.txt"
 for n in 4096 8192; do
   timeout 100 python tools/profile_rollout.py --device cuda --num-envs $n --config $CFG \
     --json "$OUT/profile_${n}_untrained.json" > "$OUT/profile_${n}_untrained.txt" 2>&1

@@ -3,10 +3,7 @@
 # ENVS / ENVS_SOFT: env counts of the two benches; SKIP_TESTS=1 leaves out tests/test_cuda.py.
 # Expects Warp staged in /tmp/site (../shared/device/stage.sh); writes results under $OUT.
 set -uo pipefail
-export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1
-# the checkout's warp_hand/ comes first on sys.path (python -m / -c run from here), so give it the folders that
-# pyproject maps into the package (on this disposable copy of the working tree)
-for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done
+source tools/device_env.sh
 OUT=${OUT:-/tmp/out}; mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv | tee "$OUT/gpu.txt"
 python -c "import warp, torch; warp.config.log_level=warp.LOG_WARNING; warp.init(); print('warp', warp.__version__, 'torch', torch.__version__)" | tee -a "$OUT/gpu.txt"

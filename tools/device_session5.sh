@@ -3,10 +3,8 @@
 # in-training share (tools/profile_rollout.py at 4096 and 8192 envs), issue 9's GPU long run; one tarball back.
 set -uo pipefail
 OUT=${OUT:-/tmp/out}
-bash .devpkgs/b/install.sh > "$OUT/install.txt" 2>&1
-python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$OUT/install.txt" 2>&1
-export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
-for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done  # tools/ scripts import warp_hand.train
+source tools/device_env.sh
+device_install "$OUT/install.txt"
 SKIP_TESTS=1 ENVS=8192 ENVS_SOFT=8192 timeout 150 bash tools/device_run.sh > "$OUT/run.txt" 2>&1
 for n in ${PROFILE_ENVS:-4096 8192}; do
   timeout 90 python tools/profile_rollout.py --device cuda --num-envs $n --config train/configs/proactive_pipeline.json \

@@ -5,10 +5,7 @@
 # so the next call can pass --resume /tmp/runs/LEARNER/latest.pt. RUN=NAME (environment) names the run
 # folder and log instead of LEARNER, so that two runs of one learner can share the GPU.
 set -uo pipefail
-export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1
-# the checkout's warp_hand/ comes first on sys.path (python -m / -c run from here), so give it the folders that
-# pyproject maps into the package (on this disposable copy of the working tree)
-for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done
+source tools/device_env.sh
 OUT=${OUT:-/tmp/out}; minutes=$1; learner=$2; shift 2
 name=${RUN:-$learner}
 run=/tmp/runs/$name

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from .envs.settings import check_settings
 from .envs.timing import TimingConfig, TimingEnv
 from .evaluation import arm_jitter
 
@@ -43,7 +44,7 @@ def catching_config(meta=None, **given) -> TimingConfig:
     trained meta brain brings the settings its actions were trained under (its env_overrides, see
     train.run.load_policy), e.g. proactive_start "distance"."""
     trained = getattr(meta, "env_overrides", None) or {}
-    own = {k: tuple(v) if isinstance(v, list) else v for k, v in trained.items() if k in META_SETTINGS}
+    own = check_settings(TimingConfig, {k: v for k, v in trained.items() if k in META_SETTINGS})
     return TimingConfig(**{"protime_ends_episode": False, "rewards": False, **own, **given})
 
 

@@ -52,6 +52,11 @@ def _find(folders: list[Path], name: str) -> Path | None:
     return next((f / f"{name}.pt" for f in folders if (f / f"{name}.pt").is_file()), None)
 
 
+def _folder_with(folders: list[Path], names) -> Path | None:
+    """The first folder that holds every one of the named policy files (NAME.pt)."""
+    return next((f for f in folders if all((f / f"{x}.pt").is_file() for x in names)), None)
+
+
 def _configs():
     """(section, name, kind, needs, settings) for every configuration."""
     c = []
@@ -90,7 +95,7 @@ def run_eval(a) -> int:
             continue
         print(f"eval: {key} ({a.throws} throws)")
         # the policies of one configuration come from one folder: the first that holds all of them
-        folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), folders[-1])
+        folder = _folder_with(folders, needs) or folders[-1]
         if kind == "proactive":  # both brains of a section on the (skeleton, for 6.5) trained brain's throws
             trained = _find(folders, "proactive_skeleton" if sec == "6.5" else f"proactive_{opt['hand']}")
             opt = {**opt, "env": _train_env(trained.parent, trained.stem) if trained else {}}
@@ -142,8 +147,7 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
             render_side_by_side(str(video_dir / name), tuple(envs), tuple(clips), tuple(titles))
             print(f"eval: video {name}")
             made.setdefault(sec, []).append(name)
-    needs = ("reactive", "proactive_soft", "timing")
-    folder = next((f for f in folders if all((f / f"{x}.pt").is_file() for x in needs)), None)
+    folder = _folder_with(folders, ("reactive", "proactive_soft", "timing"))
     if folder is not None and (not only or "6.6" in only):  # Figures 6.14 and 6.15: a sphere, a capsule
         from .catching import make_throws
         from .pipeline_video import render_meta_pair

@@ -16,13 +16,15 @@ def render_meta_pair(path: str, throw, folder, device: str = "cpu", seed: int = 
 
     from .catch_video import render_catch
     from .catching import run_catches
+    from .heuristics import MetaHeuristic
     from .policies import load_brains
 
+    reactive, proactive, trained = load_brains(folder, "soft", "trained", "trained", seed)
     clips, caught = [], []
     with tempfile.TemporaryDirectory(prefix="warp-hand-meta-pair-") as tmp:
-        for meta in ("trained", "heuristic"):
-            brains = load_brains(folder, "soft", "trained", meta, seed)
-            run = run_catches([throw], *brains, hand="soft", device=device, record=1, fps=fps, seed=seed)
+        for meta, brain in (("trained", trained), ("heuristic", MetaHeuristic())):
+            run = run_catches([throw], reactive, proactive, brain, hand="soft", device=device, record=1, fps=fps,
+                              seed=seed)
             r = run["results"][0]
             caught.append(bool(r["caught"]))
             clip = Path(tmp) / f"{meta}.mp4"

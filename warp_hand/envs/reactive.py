@@ -252,15 +252,18 @@ class ReactiveEnv(BatchedVecEnv):
         """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
         return self._flight()[2].any(dim=1)
 
+    def _obj_in_palm(self) -> torch.Tensor:
+        """The object centre in the palm frame (env, 3) [m]: relative to the palm centre, z along the normal."""
+        return ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
+
     def hit_offset(self) -> torch.Tensor:
         """The object centre's distance [m] from the palm centre in the palm's plane (env,), at the current pose."""
-        local = ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
-        return local[:, :2].norm(dim=1)
+        return self._obj_in_palm()[:, :2].norm(dim=1)
 
     def _palm_hit(self) -> torch.Tensor:
         """The object overlaps the palm plate: its distance to the plate is below its bounding radius
         (exact for the sphere; conservative for the other shapes)."""
-        local = ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
+        local = self._obj_in_palm()
         nearest = torch.maximum(torch.minimum(local, self.palm_half), -self.palm_half)
         return (local - nearest).norm(dim=1) < self.obj_radius[self.shape]
 

@@ -79,8 +79,9 @@ def _typed(name: str, value, default):
         want = "a list of one or more integers" if ids else f"a list of {len(default)} numbers"
         if not isinstance(value, (list, tuple)) or (len(value) != len(default) and not ids) or not value:
             raise bad(want)
+        element = default[0] if ids else 0.0  # shape ids are integers, every other tuple holds floats
         try:
-            return tuple(_typed(name, x, default[0] if ids else float(d)) for x, d in zip(value, default * len(value)))
+            return tuple(_typed(name, x, element) for x in value)
         except ValueError:
             raise bad(want) from None
     if isinstance(default, dict):
