@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Issue 5's arrival-disc training (session 7): two soft proactive arms on train/configs/proactive_pipeline_aim.json
+# (the pipeline's throws spread over an 8 cm disc of arrival points), one from the shipped soft brain's GPU run,
+# one from the soft brain trained on the thesis's throws, MINUTES each, side by side (tools/device_proactive_ab.sh);
+# then each arm and the shipped brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain,
+# 1024 throws, `python -m warp_hand.handover`).
+# On a warm, installed machine: carry ["runs/proactive_soft_gpu", "runs/s6_soft_thesis"],
+# command `bash tools/device_aim.sh MINUTES`.
+set -uo pipefail
+OUT=${OUT:-/tmp/out}; minutes=${1:-6}
+source tools/device_env.sh
+cfg=train/configs/proactive_pipeline_aim.json
+ARMS="aim:$cfg:runs/proactive_soft_gpu/latest.pt aim_thesis:$cfg:runs/s6_soft_thesis/latest.pt" \
+  bash tools/device_proactive_ab.sh "$minutes"
+for name in shipped aim aim_thesis; do
+  pol=/tmp/pol_$name; mkdir -p $pol; cp assets/policies/reactive.* $pol/
+  if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
+  else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
+  timeout 60 python -m warp_hand.handover --throws 1024 --hand soft --device cuda --policies $pol \
+    > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
+  echo "handover $name: $(head -c 400 "$OUT/handover_$name.json")"
+done
