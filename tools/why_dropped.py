@@ -1,0 +1,132 @@
+"""How a proactive brain loses the objects it does not hold (issue 5): one round of one episode per env, and for
+every episode its fate, from the object's path in the palm frame.
+
+    python tools/why_dropped.py POLICY [--hand soft] [--envs 128] [--config FILE] [--device cpu] [--seed 1]
+
+Fates: held (an inside sensor touches at the end); never_touched (no inside sensor touched at any decision);
+lost (touched, then left the 24 cm sphere); loose_at_end (touched, within 24 cm at the end, no inside touch).
+For the lost ones, the side where the object left: along the palm normal (back out of the hand, "bounced"),
+towards the fingertips, towards the wrist, or sideways (thumb / little finger), from the palm-frame exit point
+(the wrist frame: +y from the wrist to the fingers, +z the palm normal, x across the palm). Also the fates
+by how far the palm faces up (the world-up component of the palm normal; the env turns the hand about x), and by
+the direction of the throw's velocity along the palm at the start (towards the fingertips, the wrist, sideways,
+or head-on: less than 17 degrees off the palm normal).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import torch
+import warp as wp
+
+wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines on stdout
+
+def exit_side(p: np.ndarray) -> str:
+    """The dominant axis of a palm-frame exit offset (from the palm centre)."""
+    k = int(np.argmax(np.abs(p)))
+    if k == 2:
+        return "normal (away from the palm)" if p[2] > 0 else "behind the palm"
+    if k == 1:
+        return "towards the fingertips" if p[1] > 0 else "towards the wrist"
+    return "sideways"
+
+
+def main(argv=None) -> int:
+    from warp_hand.train.config import default_config, load_overrides
+    from warp_hand.train.curriculum import ShapeCurriculum
+    from warp_hand.train.evaluate import SHAPES
+    from warp_hand.train.run import load_policy, make_env
+
+    from warp_hand.rotations import quat_to_matrix
+    from warp_hand.scenarios import PALM_CENTRE
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("policy")
+    p.add_argument("--hand", default="soft", choices=("soft", "skeleton"))
+    p.add_argument("--envs", type=int, default=128)
+    p.add_argument("--config", default=None)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--json", default=None)
+    a = p.parse_args(argv)
+    cfg = load_overrides(default_config("proactive"), a.config)
+    env = make_env("proactive", a.envs, a.device, a.seed, a.hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
+                   cfg.env)
+    act = load_policy(a.policy, env.obs_dim, env.num_actions, "proactive")
+    env.auto_reset = False
+    obs = env.reset()["policy"]
+    n = a.envs
+    touched = np.zeros(n, bool)
+    first_touch = np.full(n, -1)
+    ended = np.zeros(n, bool)
+    fate = np.array([""] * n, dtype=object)
+    side = np.array([""] * n, dtype=object)
+    lost_at = np.full(n, -1)
+    up = np.array([quat_to_matrix(q)[1, 2] for q in env.sim.state.wrist_rot.numpy()])  # palm normal's world up
+    v0 = np.stack([quat_to_matrix(q).T @ v for q, v in zip(env.sim.state.wrist_rot.numpy(),
+                                                           env.sim.state.obj_vel.numpy())])
+    along = np.where(np.abs(v0[:, 1]) >= np.abs(v0[:, 0]), np.where(v0[:, 1] > 0, "towards the fingertips",
+                                                                    "towards the wrist"), "sideways")
+    along = np.where(np.hypot(v0[:, 0], v0[:, 1]) < 0.3 * np.linalg.norm(v0, axis=1), "head-on (< 17 deg)", along)
+    step = 0
+    while not ended.all():
+        with torch.inference_mode():
+            obs = env.step(act(obs))[0]["policy"]
+        step += 1
+        s = env.sim.state
+        wpos, wrot, opos = s.wrist_pos.numpy(), s.wrist_rot.numpy(), s.obj_pos.numpy()
+        inside = env.sim.derived.touch_count.numpy()[:, :2].sum(1) > 0
+        rel = np.stack([quat_to_matrix(wrot[e]).T @ (opos[e] - wpos[e]) - PALM_CENTRE for e in range(n)])
+        live = ~ended
+        new_touch = live & inside & ~touched
+        first_touch[new_touch] = step
+        touched |= live & inside
+        done = env.last_done.cpu().numpy() & live
+        held = env.last_flags["held_at_end"].cpu().numpy() & done
+        dropped = env.last_flags["dropped"].cpu().numpy() & done
+        for e in np.flatnonzero(done):
+            if held[e]:
+                fate[e] = "held"
+            elif not touched[e]:
+                fate[e] = "never_touched"
+            elif dropped[e]:
+                fate[e] = "lost"
+                side[e] = exit_side(rel[e])
+                lost_at[e] = step
+            else:
+                fate[e] = "loose_at_end"
+        ended |= done
+    shapes = wp.to_torch(env.model.obj_shape).cpu().numpy()
+    res = {"policy": a.policy, "hand": a.hand, "envs": n, "config": a.config, "fates": {}, "lost_exit": {},
+           "first_inside_touch_decision_median": float(np.median(first_touch[first_touch > 0]))
+           if (first_touch > 0).any() else None,
+           "lost_decision_quartiles": [float(x) for x in np.percentile(lost_at[lost_at > 0], [25, 50, 75])]
+           if (lost_at > 0).any() else None, "decision_s": 1.0 / env.cfg.decision_hz}
+    for f in ("held", "never_touched", "lost", "loose_at_end"):
+        per = {SHAPES[k]: float((fate[shapes == k] == f).mean()) for k in range(4) if (shapes == k).any()}
+        res["fates"][f] = {"all": float((fate == f).mean()), **per}
+    res["by_palm_normal_up"] = {}  # the hand is turned about x by up to rot_x_deg: palm up, level or down
+    for lo, hi in ((-1.0, -0.3), (-0.3, 0.3), (0.3, 1.0)):
+        sel = (up >= lo) & (up < hi)
+        if sel.any():
+            res["by_palm_normal_up"][f"{lo:+.1f}..{hi:+.1f}"] = {
+                "episodes": int(sel.sum()), "held": float((fate[sel] == "held").mean()),
+                "lost": float((fate[sel] == "lost").mean())}
+    res["by_arrival_direction"] = {}  # the throw's velocity along the palm, in the wrist frame, at the start
+    for d in sorted(set(along)):
+        sel = along == d
+        res["by_arrival_direction"][d] = {"episodes": int(sel.sum()), "held": float((fate[sel] == "held").mean()),
+                                          "lost": float((fate[sel] == "lost").mean())}
+    for sd in sorted(set(side[fate == "lost"])):
+        res["lost_exit"][sd] = float((side[fate == "lost"] == sd).mean())
+    print(json.dumps(res, indent=1))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(res, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
