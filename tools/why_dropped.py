@@ -5,8 +5,9 @@ every episode its fate, from the object's path in the palm frame.
 
 Fates: held (an inside sensor touches at the end); never_touched (no inside sensor touched at any decision);
 lost (touched, then left the 24 cm sphere); loose_at_end (touched, within 24 cm at the end, no inside touch).
-For the lost ones, the side where the object left: along the palm normal (back out of the hand, "bounced"),
-towards the fingertips, towards the wrist, or sideways (thumb / little finger), from the palm-frame exit point
+For the lost ones (and the never-touched ones that left), the side where the object left: along the palm normal
+(back out of the hand, "bounced"), towards the fingertips, towards the wrist, or sideways (thumb / little
+finger), from the palm-frame exit point
 (the wrist frame: +y from the wrist to the fingers, +z the palm normal, x across the palm). Also the fates
 by how far the palm faces up (the world-up component of the palm normal; the env turns the hand about x), and by
 the direction of the throw's velocity along the palm at the start (towards the fingertips, the wrist, sideways,
@@ -91,6 +92,7 @@ def main(argv=None) -> int:
                 fate[e] = "held"
             elif not touched[e]:
                 fate[e] = "never_touched"
+                side[e] = exit_side(rel[e]) if dropped[e] else ""
             elif dropped[e]:
                 fate[e] = "lost"
                 side[e] = exit_side(rel[e])
@@ -99,7 +101,7 @@ def main(argv=None) -> int:
                 fate[e] = "loose_at_end"
         ended |= done
     shapes = wp.to_torch(env.model.obj_shape).cpu().numpy()
-    res = {"policy": a.policy, "hand": a.hand, "envs": n, "config": a.config, "fates": {}, "lost_exit": {},
+    res = {"policy": a.policy, "hand": a.hand, "envs": n, "config": a.config, "fates": {},
            "first_inside_touch_decision_median": float(np.median(first_touch[first_touch > 0]))
            if (first_touch > 0).any() else None,
            "lost_decision_quartiles": [float(x) for x in np.percentile(lost_at[lost_at > 0], [25, 50, 75])]
@@ -119,8 +121,9 @@ def main(argv=None) -> int:
         sel = along == d
         res["by_arrival_direction"][d] = {"episodes": int(sel.sum()), "held": float((fate[sel] == "held").mean()),
                                           "lost": float((fate[sel] == "lost").mean())}
-    for sd in sorted(set(side[fate == "lost"])):
-        res["lost_exit"][sd] = float((side[fate == "lost"] == sd).mean())
+    for f in ("lost", "never_touched"):
+        key = "lost_exit" if f == "lost" else "never_touched_exit"
+        res[key] = {sd or "did not leave": float((side[fate == f] == sd).mean()) for sd in sorted(set(side[fate == f]))}
     print(json.dumps(res, indent=1))
     if a.json:
         with open(a.json, "w") as f:
