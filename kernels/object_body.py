@@ -66,6 +66,15 @@ def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
     return A
 
 
+@wp.func
+def soft_word(bits: wp.array2d(dtype=wp.uint32), e: int, wi: int, use_bits: int):
+    """Word wi of env e's touching-point bits (kernels.soft); without use_bits every point is a candidate (the
+    walk over all points, whose depth then decides, kept to measure the bits against)."""
+    if use_bits != 0:
+        return bits[e, wi]
+    return wp.uint32(0xFFFFFFFF)
+
+
 @wp.kernel
 def object_step(
     # model
@@ -90,6 +99,8 @@ def object_step(
     contact_pen_in: wp.array2d(dtype=float),
     contact_bone_vel_in: wp.array2d(dtype=wp.vec3),
     soft_count_in: wp.array(dtype=int),
+    soft_bits_in: wp.array2d(dtype=wp.uint32),
+    use_bits: int,
     soft_pos_in: wp.array2d(dtype=wp.vec3),
     soft_normal_in: wp.array2d(dtype=wp.vec3),
     soft_pen_in: wp.array2d(dtype=float),
@@ -114,9 +125,9 @@ def object_step(
     Iw_inv = world_inertia(rot, wp.cw_div(wp.vec3(1.0), obj_inertia[e]))
     gyro = wp.cross(w, Iw * w)
     a_n = kn * h + dn
-    n_soft = num_points
+    n_words = (num_points + 31) // 32
     if soft_count_in[e] == 0:
-        n_soft = 0
+        n_words = 0
 
     A = mat66()
     A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
@@ -135,18 +146,27 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    for i in range(n_soft):
-        pen = soft_pen_in[e, i]
-        if pen <= 0.0:
-            continue
-        n = soft_normal_in[e, i]
-        r = soft_pos_in[e, i] - x
-        wb = soft_vpred_in[e, i]
-        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
-        A = add_contact(A, C, r, h)
-        g = C * wb + n * f0
-        lin += g * h
-        ang += wp.cross(r, g) * h
+    for wi in range(n_words):  # the touching points, in index order (a fixed order: deterministic sums)
+        word = soft_word(soft_bits_in, e, wi, use_bits)
+        for bit in range(32):
+            if word == wp.uint32(0):
+                break
+            i = wi * 32 + bit
+            touching = (word & wp.uint32(1)) != wp.uint32(0)
+            word = word >> wp.uint32(1)
+            if not touching or i >= num_points:
+                continue
+            pen = soft_pen_in[e, i]
+            if pen <= 0.0:
+                continue
+            n = soft_normal_in[e, i]
+            r = soft_pos_in[e, i] - x
+            wb = soft_vpred_in[e, i]
+            C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
+            A = add_contact(A, C, r, h)
+            g = C * wb + n * f0
+            lin += g * h
+            ang += wp.cross(r, g) * h
     rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
     sol = cholesky_solve(A, rhs, 6)
     v1 = wp.vec3(sol[0], sol[1], sol[2])
@@ -166,18 +186,27 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    for i in range(n_soft):
-        pen = soft_pen_in[e, i]
-        if pen <= 0.0:
-            continue
-        n = soft_normal_in[e, i]
-        r = soft_pos_in[e, i] - x
-        wb = soft_vpred_in[e, i]
-        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
-        f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
-        force += f
-        torque += wp.cross(r, f)
-        soft_force_out[e, i] = f
+    for wi in range(n_words):
+        word = soft_word(soft_bits_in, e, wi, use_bits)
+        for bit in range(32):
+            if word == wp.uint32(0):
+                break
+            i = wi * 32 + bit
+            touching = (word & wp.uint32(1)) != wp.uint32(0)
+            word = word >> wp.uint32(1)
+            if not touching or i >= num_points:
+                continue
+            pen = soft_pen_in[e, i]
+            if pen <= 0.0:
+                continue
+            n = soft_normal_in[e, i]
+            r = soft_pos_in[e, i] - x
+            wb = soft_vpred_in[e, i]
+            C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
+            f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+            force += f
+            torque += wp.cross(r, f)
+            soft_force_out[e, i] = f
     v_new = v + ((force + f_ext) / m + gravity) * h
     w_new = w + Iw_inv * (torque - gyro) * h
     obj_vel_out[e] = v_new

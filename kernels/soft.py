@@ -7,7 +7,8 @@ and a contact force f on the object (-f on the point) gives v' = v* - h f / m_ef
 implicit solve (kernels.object_body) folds this compliance into each point contact, so the force
 is the same on both sides and stable for any contact stiffness. soft_count counts the points that
 overlap the object in each env, so that the solve skips the points of envs with none (the loop
-over points there keeps the sum in a fixed order: deterministic on the GPU too).
+over points there keeps the sum in a fixed order: deterministic on the GPU too), and soft_bits has one bit per
+touching point (32 points a word), so that the solve visits only those, in index order.
 """
 import warp as wp
 
@@ -56,6 +57,7 @@ def soft_predict(
     soft_pen_out: wp.array2d(dtype=float),
     soft_force_out: wp.array2d(dtype=wp.vec3),
     soft_count_out: wp.array(dtype=int),
+    soft_bits_out: wp.array2d(dtype=wp.uint32),
 ):
     e, i = wp.tid()
     b0 = point_bone0[i]
@@ -83,6 +85,7 @@ def soft_predict(
     if pen > 0.0:
         soft_normal_out[e, i] = -wp.quat_rotate(oq, shape_sdf_grad(obj_shape[e], obj_size[e], xl))
         wp.atomic_add(soft_count_out, e, 1)
+        wp.atomic_or(soft_bits_out, e, i >> 5, wp.uint32(1) << wp.uint32(i & 31))
 
 
 @wp.kernel

@@ -6,6 +6,7 @@ replayed, with no host synchronisation inside.
 """
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -99,6 +100,7 @@ class Derived:
         self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
         self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # of the point on the object [N]
         self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
+        self.soft_bits = wp.zeros((n, (npt + 31) // 32), dtype=wp.uint32, device=d)  # one bit per touching point
         self.touch = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where a sensor touches the object
         self.touch_count = wp.zeros((n, 3), dtype=int, device=d)  # active inside, thumb-inside, outside sensors
         self.touch_seen = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where touched since zeroed
@@ -124,6 +126,10 @@ class HandSim:
         self._graph = None
         self._recording: list | None = None
         self._commands = None  # CPU: the recorded launches of a policy step (two substep parities)
+        self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
+        """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
+        (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
+        (kept to benchmark the two; the trajectories are bitwise equal)."""
         self.observer = None
         """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
         an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
@@ -176,18 +182,20 @@ class HandSim:
         self._sensors(s0)
         if m.num_points:
             self._zero(d.soft_count)
+            self._zero(d.soft_bits)
             self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
                          inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
                                  p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape,
                                  m.obj_size, d.body_pos, d.body_rot, d.body_com, d.body_vel, d.body_omega, s0.soft_pos,
                                  s0.soft_vel, s0.obj_pos, s0.obj_rot],
                          outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force,
-                                  d.soft_count])
+                                  d.soft_count, d.soft_bits])
         self._launch("object", object_step, m.num_envs,
                      inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
                              p.contact_damping, p.friction, p.tangential_damping, m.num_points, p.soft_m_eff, h,
                              s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
-                             d.contact_pen, d.contact_bone_vel, d.soft_count, s0.soft_pos, d.soft_normal, d.soft_pen,
+                             d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_bits, self.soft_bits_walk,
+                             s0.soft_pos, d.soft_normal, d.soft_pen,
                              d.soft_vpred, c.obj_force],
                      outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
         if m.num_points:
