@@ -5,14 +5,16 @@
 # then each arm and the shipped brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain,
 # 1024 throws, `python -m warp_hand.handover`).
 # On a warm, installed machine: carry ["runs/proactive_soft_gpu", "runs/s6_soft_thesis"],
-# command `bash tools/device_aim.sh MINUTES`.
+# command `[NAMES=aim] bash tools/device_aim.sh MINUTES`.
 set -uo pipefail
 OUT=${OUT:-/tmp/out}; minutes=${1:-6}
 source tools/device_env.sh
 cfg=train/configs/proactive_pipeline_aim.json
-ARMS="aim:$cfg:runs/proactive_soft_gpu/latest.pt aim_thesis:$cfg:runs/s6_soft_thesis/latest.pt" \
-  bash tools/device_proactive_ab.sh "$minutes"
-for name in shipped aim aim_thesis; do
+names=${NAMES:-"aim aim_thesis"}  # NAMES=aim: the first arm alone, with the card to itself
+declare -A init=([aim]=runs/proactive_soft_gpu/latest.pt [aim_thesis]=runs/s6_soft_thesis/latest.pt)
+arms=""; for n in $names; do arms="$arms $n:$cfg:${init[$n]}"; done
+ARMS="$arms" bash tools/device_proactive_ab.sh "$minutes"
+for name in shipped $names; do
   pol=/tmp/pol_$name; mkdir -p $pol; cp assets/policies/reactive.* $pol/
   if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
   else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
