@@ -9,9 +9,10 @@ back to back, as in training), then with the device synchronized around each pha
 the policy's act(), the environment step split into the physics (HandSim.step, the CUDA graph), the rest of
 the step (actions, rewards, finiteness check, resets, observations, extras), rsl-rl's NaN check, storage,
 logging, and the PPO update. The first iteration compiles and captures, so it is left out of both.
---init loads a trained checkpoint's networks (as `warp-hand train --init`): a brain that holds the object keeps
-it in contact with the hand, where an untrained one lets it bounce off, and the physics does contact work only
-where there is contact.
+Then two policy steps with every kernel timed (kernels.bench.profile_kernels), the brain acting, and how many
+envs touch the object. --init loads a trained checkpoint's networks (as `warp-hand train --init`): a brain that
+holds the object keeps it in contact with the hand, where an untrained one lets it bounce off, and the physics
+does contact work only where there is contact.
 """
 from __future__ import annotations
 
@@ -106,12 +107,23 @@ def main(argv=None) -> int:
     for _ in range(a.iterations):
         obs = iteration(obs)
     timed_s = (time.perf_counter() - t) / a.iterations
+    timed[0] = False
+    from warp_hand.kernels.bench import profile_kernels
+
+    state = {"obs": obs}
+
+    def policy_step(_i):  # the brain acting, as in the rollout: the kernels see training's contacts
+        with torch.inference_mode():
+            state["obs"] = env.step(alg.act(state["obs"]))[0]
+
+    kernels = profile_kernels(env.sim, policy_step)
     per_it = {k: v / a.iterations for k, v in timers.items()}
     per_it["env step, not physics"] = per_it["env step (all)"] - per_it["physics (HandSim.step)"]
     substeps = steps * a.num_envs * env.sim.substeps
     res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "init": a.init, "steps_per_iteration": steps,
            "substeps_per_step": env.sim.substeps, "iteration_s": free_s, "iteration_s_synchronized": timed_s,
-           "phases_s": per_it,
+           "phases_s": per_it, "kernels_ms_per_substep": kernels,
+           "envs_with_soft_contact": int((env.sim.derived.soft_count.numpy() > 0).sum()),
            "env_substeps_per_s_training": substeps / free_s,
            "env_substeps_per_s_physics_only": substeps / per_it["physics (HandSim.step)"]}
     res["share"] = res["env_substeps_per_s_training"] / res["env_substeps_per_s_physics_only"]
@@ -120,6 +132,9 @@ def main(argv=None) -> int:
     for k, v in sorted(per_it.items(), key=lambda kv: -kv[1]):
         if k != "env step (all)":
             print(f"  {k:32s} {v:8.4f} s  {100 * v / timed_s:5.1f}%")
+    print("  kernels, ms per substep (each launch timed, the brain acting): "
+          + ", ".join(f"{k} {v:.3f}" for k, v in sorted(kernels.items(), key=lambda kv: -kv[1])))
+    print(f"  envs with soft contact at the last substep: {res['envs_with_soft_contact']} of {a.num_envs}")
     print(f"training {res['env_substeps_per_s_training']:,.0f} env-substeps/s against the physics' own "
           f"{res['env_substeps_per_s_physics_only']:,.0f}: {100 * res['share']:.0f}%")
     if a.json:
