@@ -41,6 +41,25 @@ def test_same_seed_gives_identical_trajectories_on_the_cpu():
         assert np.array_equal(a, b)
 
 
+def test_touching_point_bits_give_the_walk_over_all_points_bitwise():
+    """object_step visiting only the soft points whose bit soft_predict set gives the same trajectories, bit for
+    bit, as reading every point's depth (HandSim.soft_bits_walk 0): a touching point that lost its bit would
+    drop its force."""
+    runs, touched = [], 0
+    for walk_bits in (1, 0):
+        _, sim, targets = _soft_episode(4, seed=5, steps=6)
+        sim.soft_bits_walk = walk_bits
+        for t in targets:
+            sim.control.q_target.assign(t)
+            sim.step()
+            if walk_bits:
+                touched += int(sim.derived.soft_count.numpy().sum())
+        runs.append([a.numpy().copy() for a in (sim.state.q, sim.state.obj_pos, sim.state.obj_vel, sim.state.soft_pos)])
+    assert touched > 0, "no soft contact was exercised"
+    for a, b in zip(*runs):
+        assert np.array_equal(a, b)
+
+
 def test_one_batched_step_equals_single_env_steps():
     """Env i of a 3-env batch and a 1-env sim started from env i's state stay equal (the batch shares no
     state between envs)."""
