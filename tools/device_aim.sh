@@ -22,3 +22,5 @@ for name in shipped $names; do
     > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
   echo "handover $name: $(head -c 400 "$OUT/handover_$name.json")"
 done
+# few files come back from the machine: the handover results and the eval logs go into one more tarball
+cd "$OUT" && tar czf handover.tgz handover_* eval_*.err 2>/dev/null && rm -f handover_* eval_*.err
