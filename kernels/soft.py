@@ -63,10 +63,14 @@ def soft_predict(
     b0 = point_bone0[i]
     b1 = point_bone1[i]
     w1 = point_weight1[i]
-    xr, x0, x1 = skin(b0, b1, w1, point_local0[i], point_local1[i], e, body_pos_in, body_rot_in)
-    v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
-    v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
-    vr = v0 * (1.0 - w1) + v1 * w1
+    if w1 == 0.0:  # on one bone (935 of the 1,424 points): the blend is that bone's point
+        xr = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
+        vr = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], xr - body_com_in[e, b0])
+    else:
+        xr, x0, x1 = skin(b0, b1, w1, point_local0[i], point_local1[i], e, body_pos_in, body_rot_in)
+        v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
+        v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
+        vr = v0 * (1.0 - w1) + v1 * w1
     x = soft_pos_in[e, i]
     v = soft_vel_in[e, i]
     m_eff = point_mass + h * kd + h * h * kp
