@@ -5,7 +5,10 @@ f = kp (x_r - x) + kd (v_r - v) + m g. The spring and damper are implicit, so wi
     v* = (m v + h kp (x_r - x) + h kd v_r + h m g) / m_eff,   m_eff = m + h kd + h^2 kp,
 and a contact force f on the object (-f on the point) gives v' = v* - h f / m_eff. The object's
 implicit solve (kernels.object_body) folds this compliance into each point contact, so the force
-is the same on both sides and stable for any contact stiffness. soft_count counts the points that
+is the same on both sides and stable for any contact stiffness. Within a policy step soft_predict (pending)
+first does the previous substep's soft_integrate for its point, from that substep's start position
+(soft_prev_pos_in), predicted velocity and force, so that the points are read and written once per substep;
+soft_integrate runs once at the end of the step. soft_count counts the points that
 overlap the object in each env, so that the solve skips the points of envs with none (the loop
 over points there keeps the sum in a fixed order: deterministic on the GPU too), and soft_bits has one bit per
 touching point (32 points a word), so that the solve visits only those, in index order.
@@ -48,9 +51,13 @@ def soft_predict(
     body_omega_in: wp.array2d(dtype=wp.vec3),
     soft_pos_in: wp.array2d(dtype=wp.vec3),
     soft_vel_in: wp.array2d(dtype=wp.vec3),
+    pending: int,
+    soft_prev_pos_in: wp.array2d(dtype=wp.vec3),
     obj_pos_in: wp.array(dtype=wp.vec3),
     obj_rot_in: wp.array(dtype=wp.quat),
     # out
+    soft_pos_out: wp.array2d(dtype=wp.vec3),
+    soft_vel_out: wp.array2d(dtype=wp.vec3),
     soft_rest_out: wp.array2d(dtype=wp.vec3),
     soft_vpred_out: wp.array2d(dtype=wp.vec3),
     soft_normal_out: wp.array2d(dtype=wp.vec3),
@@ -71,9 +78,14 @@ def soft_predict(
         v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
         v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
         vr = v0 * (1.0 - w1) + v1 * w1
+    m_eff = point_mass + h * kd + h * h * kp
     x = soft_pos_in[e, i]
     v = soft_vel_in[e, i]
-    m_eff = point_mass + h * kd + h * h * kp
+    if pending != 0:  # the previous substep's integration (soft_integrate's arithmetic), folded in here
+        v = soft_vpred_out[e, i] - soft_force_out[e, i] * (h / m_eff)
+        x = soft_prev_pos_in[e, i] + v * h
+        soft_pos_out[e, i] = x
+        soft_vel_out[e, i] = v
     soft_rest_out[e, i] = xr
     soft_vpred_out[e, i] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
     soft_force_out[e, i] = wp.vec3()

@@ -60,6 +60,25 @@ def test_touching_point_bits_give_the_walk_over_all_points_bitwise():
         assert np.array_equal(a, b)
 
 
+def test_folded_soft_integration_gives_the_whole_substeps_bitwise():
+    """Within a policy step each substep's soft-point integration runs inside the next substep's soft_predict
+    (and once at the end); with an observer every substep runs whole. Both give the same trajectories."""
+    runs, frames = [], []
+    for observe in (False, True):
+        _, sim, targets = _soft_episode(3, seed=7, steps=4)
+        if observe:
+            sim.observer = lambda s: frames.append(s.soft_pos.numpy().copy())
+        for t in targets:
+            sim.control.q_target.assign(t)
+            sim.step()
+        runs.append([a.numpy().copy() for a in (sim.state.q, sim.state.obj_pos, sim.state.obj_vel, sim.state.soft_pos,
+                                                sim.state.soft_vel)])
+    assert len(frames) == 4 * 20 and not np.array_equal(frames[0], frames[-1])
+    assert np.array_equal(frames[-1], runs[1][3])
+    for a, b in zip(*runs):
+        assert np.array_equal(a, b)
+
+
 def test_one_batched_step_equals_single_env_steps():
     """Env i of a 3-env batch and a 1-env sim started from env i's state stay equal (the batch shares no
     state between envs)."""

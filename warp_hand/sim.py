@@ -172,7 +172,10 @@ class HandSim:
         self.kinematics(s)
         self._sensors(s)
 
-    def substep(self, s0: HandState, s1: HandState) -> None:
+    def substep(self, s0: HandState, s1: HandState, pending: bool = False, integrate: bool = True) -> None:
+        """One substep from s0 into s1. pending: s0's soft points are not yet integrated; the previous substep
+        (from s1, the buffer it started from) is integrated inside soft_predict first. integrate=False leaves
+        this substep's soft integration pending (for the next substep or soft_finish)."""
         m, d, c, p, h = self.model, self.derived, self.control, self.model.params, self.dt
         self.kinematics(s0)
         self._launch("contact", bone_object_contact, (m.num_envs, m.num_bones),
@@ -187,9 +190,9 @@ class HandSim:
                          inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
                                  p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape,
                                  m.obj_size, d.body_pos, d.body_rot, d.body_com, d.body_vel, d.body_omega, s0.soft_pos,
-                                 s0.soft_vel, s0.obj_pos, s0.obj_rot],
-                         outputs=[d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen, d.soft_force,
-                                  d.soft_count, d.soft_bits])
+                                 s0.soft_vel, int(pending), s1.soft_pos, s0.obj_pos, s0.obj_rot],
+                         outputs=[s0.soft_pos, s0.soft_vel, d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen,
+                                  d.soft_force, d.soft_count, d.soft_bits])
         self._launch("object", object_step, m.num_envs,
                      inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
                              p.contact_damping, p.friction, p.tangential_damping, m.num_points, p.soft_m_eff, h,
@@ -198,10 +201,8 @@ class HandSim:
                              s0.soft_pos, d.soft_normal, d.soft_pen,
                              d.soft_vpred, c.obj_force],
                      outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
-        if m.num_points:
-            self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),
-                         inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, s0.soft_pos, d.soft_vpred, d.soft_force],
-                         outputs=[s1.soft_pos, s1.soft_vel])
+        if m.num_points and integrate:
+            self.soft_finish(s0, s1)
         self._launch("dynamics", hand_dynamics, (m.num_envs, m.num_chains),
                      inputs=[m.chain_start, m.chain_len, m.link_body, m.link_kp, m.link_kd, m.link_qmin,
                              m.link_qmax, p.limit_k_per_kp, p.limit_d_per_kd, m.body_mass, m.gravity, m.pd_mode, h,
@@ -212,6 +213,13 @@ class HandSim:
         self._launch("wrist", wrist_step, m.num_envs,
                      inputs=[h, s0.wrist_pos, s0.wrist_rot, c.wrist_vel_cmd, c.wrist_omega_cmd],
                      outputs=[s1.wrist_pos, s1.wrist_rot, s1.wrist_vel, s1.wrist_omega])
+
+    def soft_finish(self, s0: HandState, s1: HandState) -> None:
+        """The soft points' integration of the substep that started from s0, into s1."""
+        m, d, p = self.model, self.derived, self.model.params
+        self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),
+                     inputs=[p.point_mass, p.soft_kp, p.soft_kd, self.dt, s0.soft_pos, d.soft_vpred, d.soft_force],
+                     outputs=[s1.soft_pos, s1.soft_vel])
 
     def _zero(self, a: wp.array) -> None:
         if self._recording is not None:
@@ -230,19 +238,28 @@ class HandSim:
     def _replay_step(self) -> None:
         """The CPU path: every launch of a policy step recorded once with its arguments packed (warp's
         record_cmd) and replayed, as packing the arguments costs more than the kernels at a few envs. The
-        arrays never change, so the commands stay valid; substeps alternate between two recorded parities."""
+        arrays never change, so the commands stay valid; substeps alternate between two recorded parities, each
+        recorded with and without the soft integration folded in (an observer needs every substep whole)."""
         if self._commands is None:
-            targets = self._record(self._targets)
-            even = self._record(self.substep, self.state, self._next)
-            odd = self._record(self.substep, self._next, self.state)
-            self._commands = (targets, even, odd)
-        targets, even, odd = self._commands
+            soft = self.model.num_points > 0
+            a, b = self.state, self._next
+            rec = {"targets": self._record(self._targets)}
+            for pending, integrate in {(False, True), (False, not soft), (soft, not soft)}:
+                rec[pending, integrate, 0] = self._record(self.substep, a, b, pending, integrate)
+                rec[pending, integrate, 1] = self._record(self.substep, b, a, pending, integrate)
+            if soft:
+                rec["finish", 0] = self._record(self.soft_finish, b, a)
+                rec["finish", 1] = self._record(self.soft_finish, a, b)
+            self._commands = rec
+        rec = self._commands
 
         def run(commands):
             for c in commands:
                 c()
 
-        self._policy_step(lambda: run(targets), lambda k, s0, s1: run(even if k % 2 == 0 else odd))
+        self._policy_step(lambda: run(rec["targets"]),
+                          lambda k, s0, s1, pending, integrate: run(rec[pending, integrate, k % 2]),
+                          lambda s_in, s_out: run(rec["finish", 0 if s_out is self.state else 1]))
 
     def _targets(self) -> None:
         m = self.model
@@ -251,17 +268,22 @@ class HandSim:
                              self.control.q_target],
                      outputs=[self.derived.pd_target])
 
-    def _policy_step(self, targets=None, substep=None) -> None:
+    def _policy_step(self, targets=None, substep=None, finish=None) -> None:
         """Targets, then the substeps (alternating between the two state buffers), by direct launches or,
-        from _replay_step, by recorded ones."""
+        from _replay_step, by recorded ones. With a soft layer and no observer each substep's point integration
+        is folded into the next substep's soft_predict, and the last one runs at the end."""
         (targets or self._targets)()
-        substep = substep or (lambda k, a, b: self.substep(a, b))
+        substep = substep or (lambda k, a, b, pending, integrate: self.substep(a, b, pending, integrate))
+        finish = finish or self.soft_finish
+        fold = self.model.num_points > 0 and self.observer is None
         s0, s1 = self.state, self._next
         for k in range(self.substeps):
-            substep(k, s0, s1)
+            substep(k, s0, s1, fold and k > 0, not fold)
             s0, s1 = s1, s0
             if self.observer is not None:
                 self.observer(s0)
+        if fold:  # the last substep's points, from its start (now s1) into s0
+            finish(s1, s0)
         if s0 is not self.state:
             self.state.assign(s0)
 
