@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 8's open question (BENCHMARKS.md, session 6): `warp-hand train` ran at 1.7 s per iteration at 4096 soft
-# envs where tools/profile_rollout.py's loop, with untrained networks, took 1.1 s. First issue 9's proactive long
-# run with its energy; then at 8192 envs the loop untrained and with a trained checkpoint's networks (--init),
+# envs where tools/profile_rollout.py's loop, with untrained networks, took 1.1 s. First the CUDA tests, then
+# issue 9's proactive long run with its energy; then at 8192 envs the loop untrained and with a trained checkpoint's networks (--init),
 # `warp-hand train` itself for 20 iterations from the same checkpoint, the trained loop again with the object's
 # solve walking every soft point (WARP_HAND_SOFT_WALK=all, the code before session 7's touching-point bits), and
 # the soft bench at 8192 envs both ways. $OUT/all.tgz is rewritten after every stage.
@@ -24,6 +24,8 @@ prof() {  # name, extra args
     --json "$OUT/profile_${N}_$name.json" > "$OUT/profile_${N}_$name.txt" 2>&1
   echo "$name: $(head -1 "$OUT/profile_${N}_$name.txt")"; pack
 }
+# the CUDA tests first (CPU vs CUDA, graph vs eager): session 7 changed three soft kernels without a GPU
+timeout 90 python -m pytest -q tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
 # issue 9: the proactive env's energy on the GPU (session 6's run had fewer steps than the sampling interval)
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
