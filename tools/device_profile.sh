@@ -25,7 +25,7 @@ prof() {  # name, extra args
   echo "$name: $(head -1 "$OUT/profile_${N}_$name.txt")"; pack
 }
 # the CUDA tests first (CPU vs CUDA, graph vs eager): session 7 changed three soft kernels without a GPU
-timeout 90 python -m pytest -q tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
+timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
 # issue 9: the proactive env's energy on the GPU (session 6's run had fewer steps than the sampling interval)
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
