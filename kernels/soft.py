@@ -19,12 +19,26 @@ from .geometry import shape_bound, shape_sdf, shape_sdf_grad
 
 
 @wp.func
+def bone_point(b: int, local: wp.vec3, e: int, body_pos: wp.array2d(dtype=wp.vec3),
+               body_rot: wp.array2d(dtype=wp.quat)):
+    """World position of a point fixed at `local` in bone b's frame."""
+    return body_pos[e, b] + wp.quat_rotate(body_rot[e, b], local)
+
+
+@wp.func
 def skin(b0: int, b1: int, w1: float, local0: wp.vec3, local1: wp.vec3, e: int,
          body_pos: wp.array2d(dtype=wp.vec3), body_rot: wp.array2d(dtype=wp.quat)):
     """Linear blend of a point's positions on its two bones; also returns them."""
-    x0 = body_pos[e, b0] + wp.quat_rotate(body_rot[e, b0], local0)
-    x1 = body_pos[e, b1] + wp.quat_rotate(body_rot[e, b1], local1)
+    x0 = bone_point(b0, local0, e, body_pos, body_rot)
+    x1 = bone_point(b1, local1, e, body_pos, body_rot)
     return x0 * (1.0 - w1) + x1 * w1, x0, x1
+
+
+@wp.func
+def integrate_point(x: wp.vec3, vpred: wp.vec3, force: wp.vec3, h: float, m_eff: float):
+    """A point's new position and velocity: its predicted velocity less the object's push, x += h v."""
+    v = vpred - force * (h / m_eff)
+    return x + v * h, v
 
 
 @wp.kernel
@@ -70,20 +84,19 @@ def soft_predict(
     b0 = point_bone0[i]
     b1 = point_bone1[i]
     w1 = point_weight1[i]
-    if w1 == 0.0:  # on one bone (935 of the 1,424 points): the blend is that bone's point
-        xr = body_pos_in[e, b0] + wp.quat_rotate(body_rot_in[e, b0], point_local0[i])
-        vr = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], xr - body_com_in[e, b0])
-    else:
-        xr, x0, x1 = skin(b0, b1, w1, point_local0[i], point_local1[i], e, body_pos_in, body_rot_in)
-        v0 = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
+    x0 = bone_point(b0, point_local0[i], e, body_pos_in, body_rot_in)
+    xr = x0
+    vr = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
+    if w1 != 0.0:  # on two bones (489 of the 1,424 points; the others skip the second bone)
+        x1 = bone_point(b1, point_local1[i], e, body_pos_in, body_rot_in)
         v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
-        vr = v0 * (1.0 - w1) + v1 * w1
+        xr = x0 * (1.0 - w1) + x1 * w1
+        vr = vr * (1.0 - w1) + v1 * w1
     m_eff = point_mass + h * kd + h * h * kp
     x = soft_pos_in[e, i]
     v = soft_vel_in[e, i]
-    if pending != 0:  # the previous substep's integration (soft_integrate's arithmetic), folded in here
-        v = soft_vpred_out[e, i] - soft_force_out[e, i] * (h / m_eff)
-        x = soft_prev_pos_in[e, i] + v * h
+    if pending != 0:  # the previous substep's soft_integrate, folded in here
+        x, v = integrate_point(soft_prev_pos_in[e, i], soft_vpred_out[e, i], soft_force_out[e, i], h, m_eff)
         soft_pos_out[e, i] = x
         soft_vel_out[e, i] = v
     soft_rest_out[e, i] = xr
@@ -119,9 +132,9 @@ def soft_integrate(
     """soft_force_in: force of each point on the object [N] (zero where no contact)."""
     e, i = wp.tid()
     m_eff = point_mass + h * kd + h * h * kp
-    v = soft_vpred_in[e, i] - soft_force_in[e, i] * (h / m_eff)
+    x, v = integrate_point(soft_pos_in[e, i], soft_vpred_in[e, i], soft_force_in[e, i], h, m_eff)
+    soft_pos_out[e, i] = x
     soft_vel_out[e, i] = v
-    soft_pos_out[e, i] = soft_pos_in[e, i] + v * h
 
 
 @wp.kernel
