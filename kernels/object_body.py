@@ -75,6 +75,28 @@ def soft_word(bits: wp.array2d(dtype=wp.uint32), e: int, wi: int, use_bits: int)
     return wp.uint32(0xFFFFFFFF)
 
 
+@wp.func
+def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, k: int, n_words: int,
+                  use_bits: int, num_points: int):
+    """The first soft point of env e from index k on that touches the object (depth > 0), in index order (a
+    fixed order: deterministic sums); -1 past the last."""
+    wi = k >> 5
+    bit = k & 31
+    while wi < n_words:
+        word = soft_word(bits, e, wi, use_bits) >> wp.uint32(bit)
+        while word != wp.uint32(0):
+            i = wi * 32 + bit
+            if i >= num_points:
+                return -1
+            if (word & wp.uint32(1)) != wp.uint32(0) and pen[e, i] > 0.0:
+                return i
+            word = word >> wp.uint32(1)
+            bit += 1
+        wi += 1
+        bit = 0
+    return -1
+
+
 @wp.kernel
 def object_step(
     # model
@@ -146,27 +168,17 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    for wi in range(n_words):  # the touching points, in index order (a fixed order: deterministic sums)
-        word = soft_word(soft_bits_in, e, wi, use_bits)
-        for bit in range(32):
-            if word == wp.uint32(0):
-                break
-            i = wi * 32 + bit
-            touching = (word & wp.uint32(1)) != wp.uint32(0)
-            word = word >> wp.uint32(1)
-            if not touching or i >= num_points:
-                continue
-            pen = soft_pen_in[e, i]
-            if pen <= 0.0:
-                continue
-            n = soft_normal_in[e, i]
-            r = soft_pos_in[e, i] - x
-            wb = soft_vpred_in[e, i]
-            C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
-            A = add_contact(A, C, r, h)
-            g = C * wb + n * f0
-            lin += g * h
-            ang += wp.cross(r, g) * h
+    i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
+    while i >= 0:
+        n = soft_normal_in[e, i]
+        r = soft_pos_in[e, i] - x
+        wb = soft_vpred_in[e, i]
+        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, soft_pen_in[e, i], kn, dn, mu, ct_max, h, soft_m_eff)
+        A = add_contact(A, C, r, h)
+        g = C * wb + n * f0
+        lin += g * h
+        ang += wp.cross(r, g) * h
+        i = next_touching(soft_bits_in, soft_pen_in, e, i + 1, n_words, use_bits, num_points)
     rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
     sol = cholesky_solve(A, rhs, 6)
     v1 = wp.vec3(sol[0], sol[1], sol[2])
@@ -186,27 +198,17 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    for wi in range(n_words):
-        word = soft_word(soft_bits_in, e, wi, use_bits)
-        for bit in range(32):
-            if word == wp.uint32(0):
-                break
-            i = wi * 32 + bit
-            touching = (word & wp.uint32(1)) != wp.uint32(0)
-            word = word >> wp.uint32(1)
-            if not touching or i >= num_points:
-                continue
-            pen = soft_pen_in[e, i]
-            if pen <= 0.0:
-                continue
-            n = soft_normal_in[e, i]
-            r = soft_pos_in[e, i] - x
-            wb = soft_vpred_in[e, i]
-            C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max, h, soft_m_eff)
-            f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
-            force += f
-            torque += wp.cross(r, f)
-            soft_force_out[e, i] = f
+    i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
+    while i >= 0:
+        n = soft_normal_in[e, i]
+        r = soft_pos_in[e, i] - x
+        wb = soft_vpred_in[e, i]
+        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, soft_pen_in[e, i], kn, dn, mu, ct_max, h, soft_m_eff)
+        f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+        force += f
+        torque += wp.cross(r, f)
+        soft_force_out[e, i] = f
+        i = next_touching(soft_bits_in, soft_pen_in, e, i + 1, n_words, use_bits, num_points)
     v_new = v + ((force + f_ext) / m + gravity) * h
     w_new = w + Iw_inv * (torque - gyro) * h
     obj_vel_out[e] = v_new
