@@ -26,13 +26,10 @@ def test_the_kernel_modules_are_found():
     assert {"object_body", "soft", "hand_dynamics", "proactive"} <= set(MODULES)
 
 
+@pytest.mark.skipif(90 not in wp.get_cuda_supported_archs(),
+                    reason="this Warp build has no NVRTC for sm_90 (the PyPI wheels have it, so CI runs these)")
 @pytest.mark.parametrize("name", MODULES)
 def test_kernel_module_compiles_for_cuda(name, tmp_path):
     module = importlib.import_module(f"warp_hand.kernels.{name}")
-    try:
-        out = wp.compile_aot_module(module, arch=90, module_dir=str(tmp_path))
-    except RuntimeError as exc:
-        if "nvrtc" in str(exc).lower() or "cuda" in str(exc).lower() and "not" in str(exc).lower():
-            pytest.skip(f"no CUDA compiler in this Warp build: {exc}")
-        raise
+    out = wp.compile_aot_module(module, arch=90, module_dir=str(tmp_path))
     assert out and all(p.exists() and p.stat().st_size > 0 for p in out)
