@@ -125,7 +125,7 @@ class HandSim:
             raise ValueError("CUDA graphs need a CUDA device")
         self._graph = None
         self._recording: list | None = None
-        self._commands = None  # CPU: the recorded launches of a policy step (two substep parities)
+        self._commands = None  # CPU: the recorded launches of a policy step (see _replay_step)
         self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
