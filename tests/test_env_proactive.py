@@ -47,6 +47,30 @@ def test_actions_follow_table_5_1():
         assert math.isclose(q[1, link], min(max(q0[1, link] + step, lo), hi1), abs_tol=1e-5), act["dof"]
 
 
+def test_thumb_x_action_is_an_18th_action_on_tmc_x_within_its_range():
+    """ProactiveConfig.thumb_x_action: the first 17 actions move what Table 5.1 says, the 18th adds a x 60
+    degrees (signed) to TMC.x's target, clamped to [0, 60] degrees; without it TMC.x's target stays at the
+    reset's 0."""
+    plain, env = make(n=2, hand="skeleton"), make(n=2, hand="skeleton", thumb_x_action=True)
+    assert (plain.num_actions, env.num_actions) == (17, 18)
+    x = env.model.spec.link_index("TMC.x")
+    a = torch.zeros(2, 18)
+    a[0, 17], a[1, 17] = 0.25, 1.0
+    a[:, :17] = 0.3
+    env.step(a)
+    plain.step(a[:, :17])
+    q, q_plain = env.sim.control.q_target.numpy(), plain.sim.control.q_target.numpy()
+    assert np.allclose(np.delete(q, x, axis=1), np.delete(q_plain, x, axis=1))
+    assert np.allclose(q[:, x], np.radians([15.0, 60.0]), atol=1e-5) and np.all(q_plain[:, x] == 0.0)
+    env.step(a)  # the clamp: 60 degrees at most
+    assert np.allclose(env.sim.control.q_target.numpy()[:, x], np.radians([30.0, 60.0]), atol=1e-5)
+    a[:, 17] = -0.375
+    env.step(a)  # opens again, down to 0
+    assert np.allclose(env.sim.control.q_target.numpy()[:, x], np.radians([7.5, 37.5]), atol=1e-5)
+    env.step(a)
+    assert np.allclose(env.sim.control.q_target.numpy()[:, x], np.radians([0.0, 15.0]), atol=1e-5)
+
+
 def test_rewards_match_the_formulas_and_time_outs_are_apart():
     env = make(n=8, hand="soft", episode_s=0.12)  # 3 decisions
     assert env.max_episode_length == 3

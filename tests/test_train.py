@@ -164,6 +164,40 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
               init=str(root / "reactive" / "latest.pt"), progress=False)
 
 
+def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
+    """--init from a 17-action brain into the thumb_x_action env: the actor gets an 18th output with zero weights
+    and bias and the initial noise, the other outputs as they were; the exported policy has 18 actions and the
+    timing env runs it with its 18-action table. Without the option in the env config, fewer actions than the
+    env's stay an error."""
+    from warp_hand.envs.reactive import ReactiveEnv
+    from warp_hand.envs.timing import TimingEnv
+    from warp_hand.train.run import _widen_actor, load_policy
+
+    root, _ = trained
+    ckpt = str(root / "proactive" / "latest.pt")
+    src = torch.load(ckpt, weights_only=False)
+    wide = _widen_actor(src, 18, 0.3)["actor_state_dict"]
+    old = src["actor_state_dict"]
+    assert wide["mlp.4.weight"].shape == (18, 256) and torch.equal(wide["mlp.4.weight"][:17], old["mlp.4.weight"])
+    assert not wide["mlp.4.weight"][17].any() and wide["mlp.4.bias"][17] == 0
+    assert torch.equal(wide["distribution.std_param"], torch.cat([old["distribution.std_param"], torch.tensor([0.3])]))
+    cfg = tmp_path / "thumb.json"
+    cfg.write_text(json.dumps({"env": {"thumb_x_action": True}}))
+    summary = train("proactive", str(tmp_path / "thumb"), num_envs=2, max_iterations=1, hand="skeleton", init=ckpt,
+                    config=str(cfg), curriculum_starts=(0, 0, 0), progress=False)
+    assert summary["num_actions"] == 18 and summary["init"]["num_actions"] == 17
+    path = str(tmp_path / "thumb" / "policy.pt")
+    policy = load_policy(path, summary["obs_dim"], 18, "proactive")
+    assert policy.env_overrides == {"thumb_x_action": True}
+    reactive = load_policy(str(root / "reactive" / "policy.pt"), ReactiveEnv.obs_size(), 7, "reactive")
+    env = TimingEnv(2, reactive, policy, "cpu")
+    assert env._pro_actions.num_actions == 18
+    env.step(torch.ones(2, 2))
+    with pytest.raises(CheckpointError, match="18 actions; this env has 305 and 17"):
+        train("proactive", str(tmp_path / "z"), num_envs=2, max_iterations=1, hand="skeleton",
+              init=str(tmp_path / "thumb" / "latest.pt"), progress=False)
+
+
 def test_a_missing_init_or_resume_checkpoint_is_an_error_before_anything_is_written(tmp_path, capsys):
     from warp_hand.cli import main
 

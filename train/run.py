@@ -84,11 +84,30 @@ def read_checkpoint(path: str, learner: str) -> dict:
     return infos
 
 
-def _check_fits(what: str, meta: dict, env) -> None:
-    """A checkpoint's networks fit the env: the same observation and action sizes."""
-    if meta["obs_dim"] != env.obs_dim or meta["num_actions"] != env.num_actions:
+def _check_fits(what: str, meta: dict, env, widen: bool = False) -> None:
+    """A checkpoint's networks fit the env: the same observation and action sizes (with widen, at most as many
+    actions: _widen_actor appends the rest)."""
+    fewer = widen and meta["num_actions"] < env.num_actions
+    if meta["obs_dim"] != env.obs_dim or (meta["num_actions"] != env.num_actions and not fewer):
         raise CheckpointError(f"{what} has {meta['obs_dim']} observations and {meta['num_actions']} actions; "
                               f"this env has {env.obs_dim} and {env.num_actions}")
+
+
+def _widen_actor(ckpt: dict, num_actions: int, std: float) -> dict:
+    """ckpt with its actor's output layer and noise grown to num_actions: the new outputs have zero weights and
+    bias (mean 0, so a proactive add-absolute action starts by adding nothing beyond its noise) and noise std.
+    Lets --init start a brain with an added action (ProactiveConfig.thumb_x_action) from one without it."""
+    actor = dict(ckpt["actor_state_dict"])
+    old = actor["distribution.std_param"].shape[0]
+    layers = sorted((k for k in actor if k.startswith("mlp.") and k.endswith(".weight")),
+                    key=lambda k: int(k.split(".")[1]))
+    out_w, out_b = layers[-1], layers[-1].replace(".weight", ".bias")
+    w, b, s = actor[out_w], actor[out_b], actor["distribution.std_param"]
+    extra = num_actions - old
+    actor[out_w] = torch.cat([w, w.new_zeros(extra, w.shape[1])])
+    actor[out_b] = torch.cat([b, b.new_zeros(extra)])
+    actor["distribution.std_param"] = torch.cat([s, s.new_full((extra,), std)])
+    return {**ckpt, "actor_state_dict": actor}
 
 
 def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
@@ -155,6 +174,7 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
         return ProactiveEnv(num_envs, device, env_config(ProactiveConfig, overrides, hand=hand, seed=seed,
                                                          shapes=curriculum.shapes()))
     from warp_hand.envs.proactive import ProactiveEnv
+    from warp_hand.envs.proactive import num_actions as proactive_actions
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingConfig, TimingEnv
     from warp_hand.model import HandBuilder
@@ -163,7 +183,8 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
         raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
     probe = HandBuilder(hand).finalize(1, "cpu")
     reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
-    proactive = load_policy(policies["proactive"], ProactiveEnv.obs_size(probe), 17, "proactive")
+    proactive = load_policy(policies["proactive"], ProactiveEnv.obs_size(probe),
+                            proactive_actions(trained_env(policies["proactive"])), "proactive")
     return TimingEnv(num_envs, reactive, proactive, device, env_config(TimingConfig, overrides, hand=hand, seed=seed))
 
 
@@ -212,9 +233,12 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
     if init:  # a new run (iteration 0, fresh optimizer and curriculum) from another run's networks
-        _check_fits(f"--init {init!r}", init_meta, env)
-        runner.load(init, load_cfg={"actor": True, "critic": True}, map_location=torch_device)
-        meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"]}
+        _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
+        ckpt = torch.load(init, weights_only=False, map_location=torch_device)
+        if init_meta["num_actions"] < env.num_actions:  # e.g. a Table 5.1 brain given the thumb_x_action
+            ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
+        runner.alg.load(ckpt, {"actor": True, "critic": True}, strict=True)
+        meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"]}
     start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
     steps_per_it = cfg.num_steps_per_env * num_envs
     bar = None

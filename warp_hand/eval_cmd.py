@@ -139,7 +139,7 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
                 env = ProactiveEnv(1, a.device, env_config(ProactiveConfig, overrides, hand=hand, seed=a.seed + k,
                                                            shapes=(shape,)))
                 policy = RandomProactive(seed=a.seed + k) if brain is None else _policy(
-                    files[brain].parent, brain, env.obs_dim, 17)
+                    files[brain].parent, brain, env.obs_dim, env.num_actions)
                 envs.append(env)
                 clips.append(record_episode(env, policy))
                 titles.append(f"{hand} hand, {'trained' if brain else 'heuristic (random)'} brain")
@@ -197,7 +197,7 @@ def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
         overrides = opt["env"]  # the trained brain's training throws (its policy.json's env overrides)
         env = ProactiveEnv(n, a.device, env_config(ProactiveConfig, overrides, hand=opt["hand"], seed=a.seed))
         brain = (RandomProactive(seed=a.seed) if opt.get("heuristic")
-                 else _policy(folder, opt.get("file", f"proactive_{opt['hand']}"), env.obs_dim, 17))
+                 else _policy(folder, opt.get("file", f"proactive_{opt['hand']}"), env.obs_dim, env.num_actions))
         out = proactive_metrics(env, brain, a.throws)
         out["all"]["throws"] = _describe_throws(overrides)
         return out

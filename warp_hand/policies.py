@@ -44,7 +44,8 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     from .envs.proactive import ProactiveEnv
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
-    from .train.run import CheckpointError, load_policy
+    from .envs.proactive import num_actions as proactive_actions
+    from .train.run import CheckpointError, load_policy, trained_env
 
     reactive_obs = ReactiveEnv.obs_size()
     proactive_obs = ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu"))
@@ -52,7 +53,8 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     try:
         reactive = load_policy(str(policy_file(folder, "reactive")), reactive_obs, 7, "reactive")
         if proactive == "trained":
-            pro = load_policy(str(policy_file(folder, f"proactive_{hand}")), proactive_obs, 17, "proactive")
+            path = str(policy_file(folder, f"proactive_{hand}"))
+            pro = load_policy(path, proactive_obs, proactive_actions(trained_env(path)), "proactive")
         else:
             pro = RandomProactive(seed=seed)
         if meta == "trained":

@@ -2,7 +2,8 @@
 
 1 kHz physics, 25 Hz decisions (40 substeps a step). At each reset an object of an allowed shape
 (the curriculum sets which) starts 16-24 cm in front of the palm and flies at it; the hand's
-orientation is turned about z by +-20 and about x by +-40 degrees. 17 actions (Table 5.1); the
+orientation is turned about z by +-20 and about x by +-40 degrees. 17 actions (Table 5.1; 18 with
+ProactiveConfig.thumb_x_action); the
 observations and rewards of Section 5.3 (see kernels.proactive). Implements rsl-rl's VecEnv
 contract: TensorDict observations ("policy"), rewards, dones, extras with "time_outs" and a
 "log" of every reward term. Observations are double-buffered: the tensor returned by one step is
@@ -69,6 +70,13 @@ class ProactiveConfig:
     instant either way."""
     action_strength_deg: float = 60.0
     """Table 5.1: clamped actions times 60 (degrees per decision)."""
+    thumb_x_action: bool = False
+    """False (the thesis, Table 5.1): 17 actions; the thumb's TMC.x (its flexion across the palm) keeps the
+    target the reset gives it, 0. True: an 18th action adds a x action_strength_deg to TMC.x, clamped to its
+    range [0, 60] degrees (Table 4.1), so the thumb can swing under an object that slides towards the heel of
+    the hand (our addition; TRAINING.md, "Open problems"). Signed, unlike the finger flexions: with an
+    add-absolute action the exploration noise alone (std 0.1: about 5 degrees a decision) would close the thumb
+    across the palm within half an episode whatever the brain's mean says."""
     max_distance: float = 0.24
     drop_penalty: float = 4.0
     """r_distance when the object leaves max_distance (thesis: 1). With 1, throwing the object away is
@@ -88,13 +96,23 @@ class ProactiveConfig:
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
-class ActionTable:
-    """Table 5.1 on the device: which DOF each of the 17 actions moves, add-absolute flags, clamps."""
+THUMB_X_ACTION = {"dof": "TMC.x", "add_abs": False, "clamp": [0, 60]}
+"""The 18th action of ProactiveConfig.thumb_x_action: closes the thumb across the palm, within Table 4.1's range."""
 
-    def __init__(self, model):
+
+def num_actions(env_overrides: dict) -> int:
+    """The proactive brain's action count for a policy trained with these env settings (its policy.json's "env")."""
+    return 17 + bool(env_overrides.get("thumb_x_action", False))
+
+
+class ActionTable:
+    """Table 5.1 on the device: which DOF each of the 17 actions moves, add-absolute flags, clamps; with thumb_x
+    an 18th, THUMB_X_ACTION."""
+
+    def __init__(self, model, thumb_x: bool = False):
         spec = model.spec
         link, add_abs, lo, hi, hi_link, hi_off = [], [], [], [], [], []
-        for a in spec.actions:
+        for a in [*spec.actions, *([THUMB_X_ACTION] if thumb_x else [])]:
             link.append(spec.link_index(a["dof"]))
             add_abs.append(int(a["add_abs"]))
             lo.append(math.radians(a["clamp"][0]))
@@ -117,7 +135,7 @@ class ActionTable:
                        wp.array(hi_link, dtype=int, device=d), wp.array(hi_off, dtype=float, device=d)]
 
     def apply(self, actions: wp.array, q_target: wp.array, strength_deg: float) -> None:
-        """q_target += processed actions (env, 17), in place."""
+        """q_target += processed actions (env, num_actions), in place."""
         wp.launch(proactive_actions, dim=self.num_envs,
                   inputs=[*self.arrays, self.num_actions, math.radians(strength_deg), actions],
                   outputs=[q_target], device=self.device)
@@ -138,7 +156,7 @@ class ProactiveEnv(BatchedVecEnv):
         substeps = int(round(1.0 / (c.decision_hz * m.params.dt)))
         self.sim = HandSim(m, substeps=substeps)
         self.max_episode_length = int(round(c.episode_s * c.decision_hz))
-        self.actions_table = ActionTable(m)
+        self.actions_table = ActionTable(m, c.thumb_x_action)
         self.num_actions = self.actions_table.num_actions
         d = m.device
         table = m.objects.shapes

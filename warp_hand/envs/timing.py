@@ -103,15 +103,17 @@ class TimingEnv(BatchedVecEnv):
         self.max_episode_length = int(round(c.max_s / self.tick))
         self.reactive, self.proactive = reactive, proactive
         # the proactive environment's action table and observations, on this env's sim
-        self._pro_actions = ActionTable(self.model)
+        # the proactive brain sees its sensors and moves its DOFs as it was trained to (ProactiveConfig.touch_latch
+        # and thumb_x_action; a policy loaded by train.run.load_policy carries the env settings of its training)
+        trained = getattr(proactive, "env_overrides", {})
+        self._latch = bool(trained.get("touch_latch", False))
+        self._pro_actions = ActionTable(self.model, bool(trained.get("thumb_x_action", False)))
         self._pro_cfg = ProactiveConfig()  # the proactive environment's action strength and reward settings
-        # the proactive brain sees its sensors as it was trained to (ProactiveConfig.touch_latch; a policy loaded by
-        # train.run.load_policy carries the env settings of its training)
-        self._latch = bool(getattr(proactive, "env_overrides", {}).get("touch_latch", False))
+        pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
-        self._check_policy(proactive, self.pro_obs_dim, 17, "proactive")
+        self._check_policy(proactive, self.pro_obs_dim, pro_actions, "proactive")
         z = lambda dtype=torch.float32: torch.zeros(n, dtype=dtype, device=self.device)  # noqa: E731
         self.re_on, self.pro_on = z(torch.bool), z(torch.bool)
         self.pro_timer, self.pro_time, self.start_dist = z(), z(), z()
@@ -119,7 +121,7 @@ class TimingEnv(BatchedVecEnv):
         self._steps_t = z(torch.long)
         d = self.model.device
         self._pro_obs = wp.zeros((n, self.pro_obs_dim), dtype=float, device=d)
-        self._pro_act = wp.zeros((n, 17), dtype=float, device=d)
+        self._pro_act = wp.zeros((n, pro_actions), dtype=float, device=d)
         self._pro_terms = [wp.zeros((n, 5), dtype=float, device=d), wp.zeros(n, dtype=float, device=d),
                            wp.zeros(n, dtype=int, device=d), wp.zeros(n, dtype=int, device=d),
                            wp.zeros(n, dtype=int, device=d)]
