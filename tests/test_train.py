@@ -169,9 +169,10 @@ def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
     and bias and the initial noise, the other outputs as they were; the exported policy has 18 actions and the
     timing env runs it with its 18-action table. Without the option in the env config, fewer actions than the
     env's stay an error."""
+    from warp_hand.train.run import _widen_actor, load_policy
+
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingEnv
-    from warp_hand.train.run import _widen_actor, load_policy
 
     root, _ = trained
     ckpt = str(root / "proactive" / "latest.pt")

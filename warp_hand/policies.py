@@ -42,9 +42,9 @@ def has_policy(folder: str | Path | None, name: str) -> bool:
 def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
     from .envs.proactive import ProactiveEnv
+    from .envs.proactive import num_actions as proactive_actions
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
-    from .envs.proactive import num_actions as proactive_actions
     from .train.run import CheckpointError, load_policy, trained_env
 
     reactive_obs = ReactiveEnv.obs_size()
