@@ -174,6 +174,7 @@ def proactive_sample(
     dist_hi: float,
     speed_lo: float,
     speed_hi: float,
+    base_rot: wp.quat,
     rot_z: float,
     rot_x: float,
     approach: float,
@@ -193,8 +194,8 @@ def proactive_sample(
     obj_inertia_out: wp.array(dtype=wp.vec3),
 ):
     """For each done env: a new shape from the allowed list, the hand turned about its z axis by
-    U(-rot_z, rot_z) and its x axis by U(-rot_x, rot_x) from the catching pose (fingers up, palm
-    facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal (approach 0)
+    U(-rot_z, rot_z) and its x axis by U(-rot_x, rot_x) from the catching pose base_rot (identity: fingers
+    up, palm facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal (approach 0)
     or on a direction drawn uniformly from the cone of half-angle `approach` [rad] about it, thrown at
     speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre, or with aim > 0 a point drawn
     uniformly from the disc of radius aim [m] about it in the palm's plane."""
@@ -211,7 +212,8 @@ def proactive_sample(
     obj_inertia_out[e] = shape_inertia[s]
     az = (2.0 * wp.randf(state) - 1.0) * rot_z
     ax = (2.0 * wp.randf(state) - 1.0) * rot_x
-    q = wp.quat_from_axis_angle(wp.vec3(0.0, 0.0, 1.0), az) * wp.quat_from_axis_angle(wp.vec3(1.0, 0.0, 0.0), ax)
+    q = base_rot * wp.quat_from_axis_angle(wp.vec3(0.0, 0.0, 1.0), az) * wp.quat_from_axis_angle(
+        wp.vec3(1.0, 0.0, 0.0), ax)
     palm = base_pos + palm_centre  # the palm centre stays put: the hand turns about it
     wrist_pos_out[e] = palm - wp.quat_rotate(q, palm_centre)
     wrist_rot_out[e] = q
@@ -223,7 +225,7 @@ def proactive_sample(
         sin_t = wp.sqrt(wp.max(1.0 - cos_t * cos_t, 0.0))
         phi = 6.2831853 * wp.randf(state)
         direction = wp.vec3(sin_t * wp.cos(phi), sin_t * wp.sin(phi), cos_t)
-    start = palm + direction * d
+    start = palm + wp.quat_rotate(base_rot, direction) * d
     t = d / speed
     obj_pos_out[e] = start
     obj_vel_out[e] = (palm - start) / t - gravity * (0.5 * t)

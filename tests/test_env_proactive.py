@@ -196,6 +196,34 @@ def test_approach_cone_throws_fly_to_the_palm_from_inside_the_cone():
     assert np.abs(default[:, :2]).max() < 1e-5
 
 
+def test_palm_up_pose_turns_the_hand_and_the_throw_together():
+    """pose "palm_up": the palm normal points up within the 40 degree x turn (world y >= cos 40), the object starts
+    straight above the palm centre and falls onto it; "fingers_up" (the default) keeps the palm normal within 40
+    degrees of the horizontal and the throws on world +z. (Both aim at the palm centre: the cone test checks the
+    ballistic paths.)"""
+    from warp_hand.rotations import quat_to_matrix
+    from warp_hand.scenarios import PALM_CENTRE
+
+    n = 256
+    for pose, up in (("palm_up", True), ("fingers_up", False)):
+        env = make(n=n, hand="skeleton", pose=pose)
+        palm = np.asarray(env.cfg.base_pos) + np.asarray(PALM_CENTRE)
+        rots = np.stack([quat_to_matrix(q) for q in env._wrist_rot.numpy()])  # (x, y, z, w) quats
+        normal = rots[:, :, 2]
+        start = env._obj[0].numpy() - palm
+        d = np.linalg.norm(start, axis=1)
+        if up:
+            assert normal[:, 1].min() >= np.cos(np.radians(40.0)) - 1e-5 and normal[:, 1].min() < 0.8
+            assert np.allclose(start / d[:, None], [0.0, 1.0, 0.0], atol=1e-5)
+        else:
+            assert np.abs(normal[:, 1]).max() <= np.sin(np.radians(40.0)) + 1e-5
+            assert np.allclose(start / d[:, None], [0.0, 0.0, 1.0], atol=1e-5)
+        # the palm centre stays put whatever the turn
+        wrist = env._wrist_pos.numpy()
+        centre = wrist + rots @ np.asarray(PALM_CENTRE)
+        assert np.allclose(centre, palm, atol=1e-5)
+
+
 def test_aim_offset_spreads_the_arrivals_over_a_disc_in_the_palm_plane():
     """aim_offset > 0: each ballistic path passes through a point of the palm's plane (the hand frame's x-y plane
     through the palm centre) at most aim_offset from the centre, filling the disc (uniform by area: the median

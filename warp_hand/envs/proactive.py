@@ -29,12 +29,15 @@ from warp_hand.kernels.proactive import (
 )
 
 from ..model import HandBuilder
-from ..scenarios import PALM_CENTRE
+from ..scenarios import PALM_CENTRE, PALM_UP_FLAT
 from ..sim import HandSim
 from .common import BatchedVecEnv
 from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("inside", "thumb", "outside", "distance", "steady")
+POSE_ROT = {"fingers_up": (0.0, 0.0, 0.0, 1.0), "palm_up": tuple(PALM_UP_FLAT)}
+"""ProactiveConfig.pose: the catching pose's wrist rotation (x, y, z, w) before the random turns."""
+POSES = Limit(choices=tuple(POSE_ROT))
 
 
 @dataclass
@@ -53,6 +56,13 @@ class ProactiveConfig:
     speed: tuple[float, float] = (1.0, 2.0)
     """Throw speed [m/s] (our choice: the thesis does not give one; slower than the reactive 2 m/s since the
     object starts only 16-24 cm away, like the last 0.1 s of a 2-3 m throw after the hand has met it)."""
+    pose: str = "fingers_up"
+    """The catching pose the random turns start from. "fingers_up" (our reading since session 1): the palm
+    faces the horizontal throw, the fingers point up, so gravity pulls along the palm towards the wrist.
+    "palm_up": the thesis's words taken literally (Section 6.1: "the up vector of the object is aligned with
+    the vector normal to the plane formed by the thumb and index finger", a plane that in the open hand is the
+    palm's): the palm faces up, the fingers point along world -z, and the object comes from above. Figure 6.1,
+    which would settle it, is not in the text we have."""
     rot_z_deg: float = 20.0
     rot_x_deg: float = 40.0
     approach_deg: float = 0.0
@@ -89,7 +99,8 @@ class ProactiveConfig:
     base_pos: tuple[float, float, float] = (0.0, 1.2, 0.0)
     extra: dict = field(default_factory=dict)
     LIMITS: ClassVar[dict[str, Limit]] = {
-        "hand": HANDS, "decision_hz": Limit(0.0, 1000.0, lo_open=True), "episode_s": POSITIVE, "distance": RANGE,
+        "hand": HANDS, "pose": POSES, "decision_hz": Limit(0.0, 1000.0, lo_open=True), "episode_s": POSITIVE,
+        "distance": RANGE,
         "speed": Limit(0.0, ordered=True), "rot_z_deg": Limit(0.0, 180.0), "rot_x_deg": Limit(0.0, 180.0),
         "approach_deg": Limit(0.0, 90.0), "aim_offset": Limit(0.0, 0.2), "action_strength_deg": POSITIVE,
         "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
@@ -251,7 +262,8 @@ class ProactiveEnv(BatchedVecEnv):
         wp.launch(proactive_sample, dim=self.num_envs,
                   inputs=[c.seed, self._episode, self._done, self._allowed, len(c.shapes), self._shape_size,
                           self._shape_mass, self._shape_inertia, wp.vec3(*c.base_pos), wp.vec3(*PALM_CENTRE),
-                          c.distance[0], c.distance[1], c.speed[0], c.speed[1], math.radians(c.rot_z_deg),
+                          c.distance[0], c.distance[1], c.speed[0], c.speed[1], wp.quat(*POSE_ROT[c.pose]),
+                          math.radians(c.rot_z_deg),
                           math.radians(c.rot_x_deg), math.radians(c.approach_deg), c.aim_offset, m.gravity],
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
