@@ -48,6 +48,7 @@ def test_handover_state_of_a_known_throw():
     approach = np.degrees(np.arccos(np.dot(-vel, normal) / np.linalg.norm(vel)))
     assert abs(m["approach_deg"][0] - approach) < 0.5
     assert m["in_front"][0] == (np.dot(rel, normal) > 0)
+    assert abs(m["palm_up"][0] - normal[1]) < 1e-4 and abs(m["fingers_up"][0] - R[1, 1]) < 1e-4  # a still arm
     assert not m["held"][0]  # still fingers, the object flies past
     s = summarize(m)
     assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5

@@ -8,6 +8,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
 - rel_speed_m_s: object velocity minus the palm's (the palm's over the last 17 ms tick);
 - approach_deg: angle between the object's velocity relative to the palm and the direction into the palm
   (minus the palm normal): 0 head-on, 90 along the palm plane, > 90 from behind the hand;
+- palm_up: the world-up component of the palm normal (1 palm up, 0 vertical, -1 palm down); fingers_up: that
+  of the fingers' direction (1 fingers up: gravity pulls along the palm towards the wrist);
 - in_front: the object is on the palm side of the hand (palm-frame z > 0);
 - held: the env's held_at_end at the end of the proactive phase.
 
@@ -24,7 +26,8 @@ import torch
 
 from .envs.timing import TimingEnv
 
-FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "in_front", "held")
+FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "in_front", "held")
+MEASURED = FIELDS[:5]  # the real-valued fields, summarized by percentiles
 
 
 def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
@@ -32,7 +35,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     fields above, (env,) each; NaN (False for the flags) where the proactive brain never started."""
     n, re = env.num_envs, env.reactive_env
     env.auto_reset = False
-    out = {k: np.full(n, np.nan) for k in FIELDS[:3]}
+    out = {k: np.full(n, np.nan) for k in MEASURED}
     out["in_front"] = np.zeros(n, bool)
     out["held"] = np.zeros(n, bool)
     started = torch.zeros(n, dtype=torch.bool, device=env.device)
@@ -57,6 +60,8 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["dist_m"][new] = rel.norm(dim=1).cpu().numpy()[new]
             out["rel_speed_m_s"][new] = vrel.norm(dim=1).cpu().numpy()[new]
             out["approach_deg"][new] = torch.rad2deg(torch.acos(into.clamp(-1, 1))).cpu().numpy()[new]
+            out["palm_up"][new] = re._wrist_R[:, 1, 2].cpu().numpy()[new]  # world y of the hand's z axis
+            out["fingers_up"][new] = re._wrist_R[:, 1, 1].cpu().numpy()[new]
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
         started |= env.pro_on
         finished = done.bool() & ~ended
@@ -72,7 +77,7 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
     the shares in front, within 45 and 60 degrees, and the held share."""
     ok = ~np.isnan(m["dist_m"])
     s = {"envs": int(len(ok)), "proactive_started": int(ok.sum()), "held": float(m["held"].mean())}
-    for k in FIELDS[:3]:
+    for k in MEASURED:
         if ok.any():
             s[k] = [round(float(v), 3) for v in np.percentile(m[k][ok], [10, 25, 50, 75, 90])]
     if ok.any():
