@@ -128,7 +128,8 @@ def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
         raise CheckpointError(f"{name} policy {path!r} gives {tuple(out.shape[1:])} actions, not ({num_actions},)")
 
     def act(obs: torch.Tensor) -> torch.Tensor:  # runs where the observations are
-        if next(policy.parameters()).device != obs.device:
+        param = next(policy.parameters(), None)  # (None: a policy without weights, e.g. a fixed action)
+        if param is not None and param.device != obs.device:
             policy.to(obs.device)
         with torch.no_grad():
             return policy(obs)

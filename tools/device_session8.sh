@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Session 8's one GPU call after staging call 1 (carry [".devpkgs/b", "runs/s6_soft_thesis",
+# "runs/proactive_soft_gpu"]): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
+# GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
+# MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config).
+#   [ARMS="name:config:init ..."] bash tools/device_session8.sh MINUTES
+# Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
+set -uo pipefail
+FINAL=${OUT:-/tmp/out}; minutes=${1:-4}
+export OUT=/tmp/res; mkdir -p $OUT
+pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
+source tools/device_env.sh
+device_install "$OUT/install.txt"
+nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
+python -c "import warp, torch; print(warp.__version__, torch.__version__)" >> "$OUT/gpu.txt" 2>&1
+timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
+timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
+  --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
+tail -n 3 "$OUT/longrun_proactive.txt"; pack
+ARMS=${ARMS:-"palm:train/configs/proactive_palm_up.json:runs/s6_soft_thesis/latest.pt"} \
+  bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
+tail -n 8 "$OUT/ab.txt"; pack
