@@ -2,7 +2,8 @@
 # Session 8's one GPU call after staging call 1 (carry [".devpkgs/b", "runs/s6_soft_thesis",
 # "runs/proactive_soft_gpu"]): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
-# MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config).
+# MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
+# each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`).
 #   [ARMS="name:config:init ..."] bash tools/device_session8.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -17,6 +18,15 @@ timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/te
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
-ARMS=${ARMS:-"palm:train/configs/proactive_palm_up.json:runs/s6_soft_thesis/latest.pt"} \
-  bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
+ARMS=${ARMS:-"palm_pipe:train/configs/proactive_pipeline_palm_up.json:runs/proactive_soft_gpu/latest.pt palm:train/configs/proactive_palm_up.json:runs/s6_soft_thesis/latest.pt"}
+ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
+# each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
+for name in shipped $(for a in $ARMS; do echo "${a%%:*}"; done); do
+  pol=/tmp/pol_$name; mkdir -p $pol; cp assets/policies/reactive.* $pol/
+  if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
+  else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
+  timeout 60 python -m warp_hand.handover --throws 1024 --hand soft --device cuda --policies $pol \
+    > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
+  echo "handover $name: $(head -c 300 "$OUT/handover_$name.json")"; pack
+done
