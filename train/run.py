@@ -95,7 +95,7 @@ def _check_fits(what: str, meta: dict, env, widen: bool = False) -> None:
 
 def _widen_actor(ckpt: dict, num_actions: int, std: float) -> dict:
     """ckpt with its actor's output layer and noise grown to num_actions: the new outputs have zero weights and
-    bias (mean 0, so a proactive add-absolute action starts by adding nothing beyond its noise) and noise std.
+    bias (mean 0: the new action moves its DOF by its noise only, until PPO learns otherwise) and noise std.
     Lets --init start a brain with an added action (ProactiveConfig.thumb_x_action) from one without it."""
     actor = dict(ckpt["actor_state_dict"])
     old = actor["distribution.std_param"].shape[0]

@@ -2,8 +2,8 @@
 
 1 kHz physics, 25 Hz decisions (40 substeps a step). At each reset an object of an allowed shape
 (the curriculum sets which) starts 16-24 cm in front of the palm and flies at it; the hand's
-orientation is turned about z by +-20 and about x by +-40 degrees. 17 actions (Table 5.1; 18 with
-ProactiveConfig.thumb_x_action); the
+orientation is turned about z by +-20 and about x by +-40 degrees from the catching pose (ProactiveConfig.pose).
+17 actions (Table 5.1; 18 with ProactiveConfig.thumb_x_action); the
 observations and rewards of Section 5.3 (see kernels.proactive). Implements rsl-rl's VecEnv
 contract: TensorDict observations ("policy"), rewards, dones, extras with "time_outs" and a
 "log" of every reward term. Observations are double-buffered: the tensor returned by one step is
