@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Session 8's one GPU call after staging call 1 (carry [".devpkgs/b", "runs/s6_soft_thesis",
-# "runs/proactive_soft_gpu"]): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
+# Session 8's one GPU call after staging call 1 (carry [".devpkgs/b", "runs/init8"]: the soft brains' checkpoints
+# without their optimizer state, runs/proactive_soft_gpu and runs/s6_soft_thesis's latest.pt, 1.2 MB each, since the
+# full ones put the carry over its 64 MiB): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
 # each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`).
@@ -18,7 +19,7 @@ timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/te
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
-ARMS=${ARMS:-"palm_pipe:train/configs/proactive_pipeline_palm_up.json:runs/proactive_soft_gpu/latest.pt palm:train/configs/proactive_palm_up.json:runs/s6_soft_thesis/latest.pt"}
+ARMS=${ARMS:-"palm_pipe:train/configs/proactive_pipeline_palm_up.json:runs/init8/soft_gpu.pt palm:train/configs/proactive_palm_up.json:runs/init8/soft_thesis.pt"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
