@@ -8,7 +8,7 @@
 #   [ARMS="name:config:init ..."] bash tools/device_session8.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
-FINAL=${OUT:-/tmp/out}; minutes=${1:-4}
+FINAL=${OUT:-/tmp/out}; minutes=${1:-3}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
