@@ -167,8 +167,8 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
 def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
     """--init from a 17-action brain into the thumb_x_action env: the actor gets an 18th output with zero weights
     and bias and the initial noise, the other outputs as they were; the exported policy has 18 actions and the
-    timing env runs it with its 18-action table. Without the option in the env config, fewer actions than the
-    env's stay an error."""
+    timing env runs it with its 18-action table. A checkpoint with more actions than the env's (the 18-action run
+    into the Table 5.1 env) stays an error."""
     from warp_hand.train.run import _widen_actor, load_policy
 
     from warp_hand.envs.reactive import ReactiveEnv
