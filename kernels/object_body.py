@@ -56,6 +56,31 @@ def soft_contact_matrix(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float
 
 
 @wp.func
+def bone_contact(e: int, b: int, pen: float, contact_point: wp.array2d(dtype=wp.vec3),
+                 contact_normal: wp.array2d(dtype=wp.vec3), contact_bone_vel: wp.array2d(dtype=wp.vec3), x: wp.vec3,
+                 v: wp.vec3, w: wp.vec3, a_n: float, kn: float, dn: float, mu: float, ct_max: float):
+    """Bone b's contact with env e's object at (v, w): its normal, lever from the centre x, the bone's point
+    velocity and A_i. The same for the solve's assembly and for the forces after it."""
+    n = contact_normal[e, b]
+    r = contact_point[e, b] - x
+    wb = contact_bone_vel[e, b]
+    return n, r, wb, contact_matrix(n, a_n, friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max))
+
+
+@wp.func
+def soft_contact(e: int, i: int, soft_pos: wp.array2d(dtype=wp.vec3), soft_normal: wp.array2d(dtype=wp.vec3),
+                 soft_pen: wp.array2d(dtype=float), soft_vpred: wp.array2d(dtype=wp.vec3), x: wp.vec3, v: wp.vec3,
+                 w: wp.vec3, kn: float, dn: float, mu: float, ct_max: float, h: float, m_eff: float):
+    """Soft point i's contact with env e's object at (v, w): its normal, lever from the centre x, the point's
+    predicted velocity, A_i and the spring force (soft_contact_matrix). The same for assembly and forces."""
+    n = soft_normal[e, i]
+    r = soft_pos[e, i] - x
+    wb = soft_vpred[e, i]
+    C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, soft_pen[e, i], kn, dn, mu, ct_max, h, m_eff)
+    return n, r, wb, C, f0
+
+
+@wp.func
 def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
     """A += h J^T C J with J = [I, -S(r)]: blocks [[C, -C S], [S C, -S C S]]."""
     S = skew(r)
@@ -160,20 +185,16 @@ def object_step(
     for b in range(num_bones):
         pen = contact_pen_in[e, b]
         if pen > 0.0:
-            n = contact_normal_in[e, b]
-            r = contact_point_in[e, b] - x
-            wb = contact_bone_vel_in[e, b]
-            C = contact_matrix(n, a_n, friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max))
+            n, r, wb, C = bone_contact(e, b, pen, contact_point_in, contact_normal_in, contact_bone_vel_in, x, v, w,
+                                       a_n, kn, dn, mu, ct_max)
             A = add_contact(A, C, r, h)
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
     i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
     while i >= 0:
-        n = soft_normal_in[e, i]
-        r = soft_pos_in[e, i] - x
-        wb = soft_vpred_in[e, i]
-        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, soft_pen_in[e, i], kn, dn, mu, ct_max, h, soft_m_eff)
+        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
+                                       mu, ct_max, h, soft_m_eff)
         A = add_contact(A, C, r, h)
         g = C * wb + n * f0
         lin += g * h
@@ -190,20 +211,16 @@ def object_step(
         pen = contact_pen_in[e, b]
         f = wp.vec3()
         if pen > 0.0:
-            n = contact_normal_in[e, b]
-            r = contact_point_in[e, b] - x
-            wb = contact_bone_vel_in[e, b]
-            C = contact_matrix(n, a_n, friction_damping(v + wp.cross(w, r) - wb, n, pen, kn, dn, mu, ct_max))
+            n, r, wb, C = bone_contact(e, b, pen, contact_point_in, contact_normal_in, contact_bone_vel_in, x, v, w,
+                                       a_n, kn, dn, mu, ct_max)
             f = clamp_coulomb(n * (kn * pen) - C * (v1 + wp.cross(w1, r) - wb), n, mu)
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
     i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
     while i >= 0:
-        n = soft_normal_in[e, i]
-        r = soft_pos_in[e, i] - x
-        wb = soft_vpred_in[e, i]
-        C, f0 = soft_contact_matrix(v + wp.cross(w, r) - wb, n, soft_pen_in[e, i], kn, dn, mu, ct_max, h, soft_m_eff)
+        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
+                                       mu, ct_max, h, soft_m_eff)
         f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
         force += f
         torque += wp.cross(r, f)
