@@ -138,6 +138,14 @@ def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
     return act
 
 
+def load_proactive_policy(path: str, obs_dim: int):
+    """A proactive policy file, checked against its training env's action count (17, or 18 with
+    ProactiveConfig.thumb_x_action, from the JSON beside it)."""
+    from warp_hand.envs.proactive import num_actions
+
+    return load_policy(path, obs_dim, num_actions(trained_env(path)), "proactive")
+
+
 def trained_env(path: str) -> dict:
     """The env overrides a policy file was trained with: the "env" of the JSON `warp-hand train` wrote beside it
     (policy.pt -> policy.json, shipped NAME.pt -> NAME.json); {} where there is none."""
@@ -175,7 +183,6 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
         return ProactiveEnv(num_envs, device, env_config(ProactiveConfig, overrides, hand=hand, seed=seed,
                                                          shapes=curriculum.shapes()))
     from warp_hand.envs.proactive import ProactiveEnv
-    from warp_hand.envs.proactive import num_actions as proactive_actions
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingConfig, TimingEnv
     from warp_hand.model import HandBuilder
@@ -184,8 +191,7 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
         raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
     probe = HandBuilder(hand).finalize(1, "cpu")
     reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
-    proactive = load_policy(policies["proactive"], ProactiveEnv.obs_size(probe),
-                            proactive_actions(trained_env(policies["proactive"])), "proactive")
+    proactive = load_proactive_policy(policies["proactive"], ProactiveEnv.obs_size(probe))
     return TimingEnv(num_envs, reactive, proactive, device, env_config(TimingConfig, overrides, hand=hand, seed=seed))
 
 

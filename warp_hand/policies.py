@@ -42,10 +42,9 @@ def has_policy(folder: str | Path | None, name: str) -> bool:
 def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
     from .envs.proactive import ProactiveEnv
-    from .envs.proactive import num_actions as proactive_actions
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
-    from .train.run import CheckpointError, load_policy, trained_env
+    from .train.run import CheckpointError, load_policy, load_proactive_policy
 
     reactive_obs = ReactiveEnv.obs_size()
     proactive_obs = ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu"))
@@ -53,8 +52,7 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
     try:
         reactive = load_policy(str(policy_file(folder, "reactive")), reactive_obs, 7, "reactive")
         if proactive == "trained":
-            path = str(policy_file(folder, f"proactive_{hand}"))
-            pro = load_policy(path, proactive_obs, proactive_actions(trained_env(path)), "proactive")
+            pro = load_proactive_policy(str(policy_file(folder, f"proactive_{hand}")), proactive_obs)
         else:
             pro = RandomProactive(seed=seed)
         if meta == "trained":
