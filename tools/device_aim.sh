@@ -17,13 +17,6 @@ declare -A cfg=([aim]=train/configs/proactive_pipeline_aim.json [aim_thesis]=tra
                 [aim_thumb]=train/configs/proactive_pipeline_aim_thumb.json)
 arms=""; for n in $names; do arms="$arms $n:${cfg[$n]}:${init[$n]}"; done
 ARMS="$arms" bash tools/device_proactive_ab.sh "$minutes"
-for name in shipped $names; do
-  pol=/tmp/pol_$name; mkdir -p $pol; cp assets/policies/reactive.* $pol/
-  if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
-  else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
-  timeout 60 python -m warp_hand.handover --throws 1024 --hand soft --device cuda --policies $pol \
-    > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
-  echo "handover $name: $(head -c 400 "$OUT/handover_$name.json")"
-done
+for name in shipped $names; do pipeline_handover $name; done
 # few files come back from the machine: the handover results and the eval logs go into one more tarball
 cd "$OUT" && tar czf handover.tgz handover_* eval_*.err 2>/dev/null && rm -f handover_* eval_*.err

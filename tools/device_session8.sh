@@ -23,11 +23,4 @@ ARMS=${ARMS:-"palm_pipe:train/configs/proactive_pipeline_palm_up.json:runs/init8
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
-for name in shipped $(for a in $ARMS; do echo "${a%%:*}"; done); do
-  pol=/tmp/pol_$name; mkdir -p $pol; cp assets/policies/reactive.* $pol/
-  if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
-  else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
-  timeout 60 python -m warp_hand.handover --throws 1024 --hand soft --device cuda --policies $pol \
-    > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
-  echo "handover $name: $(head -c 300 "$OUT/handover_$name.json")"; pack
-done
+for name in shipped $(for a in $ARMS; do echo "${a%%:*}"; done); do pipeline_handover $name; pack; done
