@@ -1,4 +1,5 @@
-"""Builds the soft muscle layer (thesis Section 4.1, Figures 4.4a and 4.5) into assets/muscles.npz.
+"""Builds the soft muscle layer (thesis Section 4.1, Figures 4.4a and 4.5) into assets/muscles.npz, and its
+variant with the lumbricales reaching over the heel of the palm into assets/muscles_heel.npz.
 
     python -m warp_hand.assets.build_muscles     (or python assets/build_muscles.py)
 
@@ -13,6 +14,11 @@ skinning): pads follow their phalanx rigidly; a lumbricale's proximal end (its a
 stays with the metacarpal and its distal end with the proximal phalanx, blending between them so
 that it curves as the finger flexes; the thenar blends from the palm (Index1) to Thumb1.
 Positions are in the wrist frame at the rest pose q = 0 [m].
+
+The thesis names the muscles, not where a lumbricale starts; ours (muscles.npz, hand "soft") start at 35% of the
+metacarpal, so the layer ends 1-2 cm before the heel of the hand in a 1 cm step, and the palm slopes to the
+wrist. muscles_heel.npz (hand "soft_heel") starts them at the metacarpals' bases, with the same 1,424 points: the
+palm is padded to the heel, as a real palm is by the thenar and hypothenar eminences (tools/tilt_on_palm.py).
 """
 from __future__ import annotations
 
@@ -61,8 +67,12 @@ def bone_axis(pos, rot_m, spec, b, t):
     return pos[b] + R[:, 1] * spec.body_length[b] * t, R
 
 
-def build(spec, pos, rot_m):
-    """Muscles as a list of dicts: name, vertices, faces, bones (V, 2), weights (V, 2)."""
+LAYERS = {"muscles.npz": 0.35, "muscles_heel.npz": 0.0}  # file: where a lumbricale starts along its metacarpal
+
+
+def build(spec, pos, rot_m, lumbricale_start: float = 0.35):
+    """Muscles as a list of dicts: name, vertices, faces, bones (V, 2), weights (V, 2). lumbricale_start: the
+    fraction of the metacarpal's length from its base where each lumbricale begins."""
     name_of = {n: i for i, n in enumerate(spec.bone_names)}
     muscles = []
     taper = lambda s: 0.35 + 0.65 * np.sin(np.pi * s) ** 0.7  # noqa: E731
@@ -72,7 +82,7 @@ def build(spec, pos, rot_m):
         meta, prox = name_of[finger + "1"], name_of[finger + "2"]
         K, n_around = 14, 12
         s = np.linspace(0.0, 1.0, K)
-        start, Rm = bone_axis(pos, rot_m, spec, meta, 0.35)
+        start, Rm = bone_axis(pos, rot_m, spec, meta, lumbricale_start)
         mcp, _ = bone_axis(pos, rot_m, spec, meta, 1.0)
         end, Rp = bone_axis(pos, rot_m, spec, prox, 0.35)
         line = np.where(s[:, None] < 0.75, start + (mcp - start) * (s[:, None] / 0.75),
@@ -126,7 +136,7 @@ def build(spec, pos, rot_m):
     return muscles
 
 
-def main(out: Path = HERE / "muscles.npz") -> int:
+def main(folder: Path = HERE) -> int:
     sys.path.insert(0, str(HERE.parent))
     from warp_hand.model import host_fk, load_hand_spec
     from warp_hand.rotations import quat_to_matrix
@@ -134,7 +144,12 @@ def main(out: Path = HERE / "muscles.npz") -> int:
     spec = load_hand_spec()
     pos, rot = host_fk(spec)
     rot_m = np.stack([quat_to_matrix(r) for r in rot])
-    muscles = build(spec, pos, rot_m)
+    for name, start in LAYERS.items():
+        write(build(spec, pos, rot_m, start), folder / name)
+    return 0
+
+
+def write(muscles: list[dict], out: Path) -> None:
     verts, faces, bones, weights, mesh_of_vertex, names = [], [], [], [], [], []
     offset = 0
     for i, m in enumerate(muscles):
@@ -155,7 +170,6 @@ def main(out: Path = HERE / "muscles.npz") -> int:
                         bones=np.concatenate(bones).astype(np.int32), weights=np.concatenate(weights),
                         mesh_of_vertex=np.concatenate(mesh_of_vertex).astype(np.int32), names=np.array(names))
     print(f"wrote {out}: {offset} point masses in {len(names)} closed muscle meshes")
-    return 0
 
 
 if __name__ == "__main__":

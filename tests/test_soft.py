@@ -9,7 +9,7 @@ import warp as wp
 
 from warp_hand.model import HandBuilder, host_fk
 from warp_hand.rotations import quat_to_matrix
-from warp_hand.scenarios import PALM_UP_FLAT, PRESS_SPOT, reset_all, settle_hand
+from warp_hand.scenarios import PALM_UP_FLAT, PRESS_SPOT, reset_all, settle_hand, tilted_palm_track
 from warp_hand.sim import HandSim
 
 PALM_UP = PALM_UP_FLAT
@@ -17,8 +17,9 @@ WRIST = np.array([0.0, 1.0, 0.0])
 FAR_AWAY = [5.0, 5.0, 5.0]
 
 
-def test_muscle_meshes_are_closed_and_skinned():
-    soft = HandBuilder("soft").soft
+@pytest.mark.parametrize("hand", ["soft", "soft_heel"])
+def test_muscle_meshes_are_closed_and_skinned(hand):
+    soft = HandBuilder(hand).soft
     assert soft.num_points == 1424
     names = soft.names
     assert sum(n.startswith("lumbricale_") for n in names) == 4 and "thenar" in names
@@ -39,6 +40,30 @@ def test_muscle_meshes_are_closed_and_skinned():
     assert set(bones[:, 1]) == {spec.bone_names.index("Index2")}
     w1 = soft.weights[soft.mesh_of_point == k, 1]
     assert w1.min() == 0.0 and w1.max() == 1.0
+
+
+
+def test_heel_layer_differs_only_in_lumbricales_reaching_the_metacarpal_bases():
+    """soft_heel's muscles are the thesis layer's but for the lumbricales, whose proximal ends start at their
+    metacarpals' bases (y about 1 cm from the wrist joint instead of 3 cm), not a third along."""
+    thesis, heel = HandBuilder("soft").soft, HandBuilder("soft_heel").soft
+    assert heel.names == thesis.names and np.array_equal(heel.faces, thesis.faces)
+    lumb = np.isin(thesis.mesh_of_point, [k for k, n in enumerate(thesis.names) if n.startswith("lumbricale_")])
+    assert np.array_equal(heel.rest[~lumb], thesis.rest[~lumb])
+    assert heel.rest[lumb, 1].min() < thesis.rest[lumb, 1].min() - 0.015
+
+
+def test_a_cube_slides_off_the_thesis_palm_at_10_degrees_and_stays_on_the_heel_layer_at_20():
+    """The open palm-up hand, fingers raised by the tilt (tools/tilt_on_palm.py): on the thesis layer the
+    palm slopes to the wrist where the lumbricales end, and a cube at 10 degrees goes over the heel within 1 s;
+    with the layer over the heel it stays within 2 cm of where it was set at 20 degrees, as on the bones."""
+    def track(hand, tilt):
+        model = HandBuilder(hand).finalize(1, "cpu")
+        model.set_object_shapes(np.array([1]))
+        return tilted_palm_track(HandSim(model, substeps=20), tilt, seconds=1.0, every=50)
+
+    assert track("soft", 10.0)[-1] < 0.0
+    assert track("soft_heel", 20.0)[-1] > 0.052 - 0.02  # PRESS_SPOT y
 
 
 def test_rest_positions_follow_the_bones_by_linear_blend_skinning():

@@ -8,14 +8,15 @@ device_install() {
   bash .devpkgs/b/install.sh > "$1" 2>&1
   python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$1" 2>&1
 }
-# `pipeline_handover NAME`: the soft brain NAME ("shipped", or the run /tmp/runs/NAME) in the whole pipeline (shipped
-# reactive brain, 24 cm heuristic meta brain, 1024 throws, `python -m warp_hand.handover`) into $OUT/handover_NAME.json
+# `pipeline_handover NAME [HAND]`: the proactive brain NAME ("shipped": the shipped soft one, or the run /tmp/runs/NAME)
+# on hand HAND (default soft) in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain, 1024 throws,
+# `python -m warp_hand.handover`) into $OUT/handover_NAME.json
 pipeline_handover() {
-  local name=$1 pol=/tmp/pol_$1
+  local name=$1 hand=${2:-soft} pol=/tmp/pol_$1 src
   mkdir -p $pol; cp assets/policies/reactive.* $pol/
-  if [ $name = shipped ]; then cp assets/policies/proactive_soft.* $pol/
-  else cp /tmp/runs/$name/policy.pt $pol/proactive_soft.pt; cp /tmp/runs/$name/policy.json $pol/proactive_soft.json; fi
-  timeout 60 python -m warp_hand.handover --throws 1024 --hand soft --device cuda --policies $pol \
+  if [ $name = shipped ]; then src=assets/policies/proactive_soft; else src=/tmp/runs/$name/policy; fi
+  cp $src.pt $pol/proactive_$hand.pt; cp $src.json $pol/proactive_$hand.json
+  timeout 60 python -m warp_hand.handover --throws 1024 --hand $hand --device cuda --policies $pol \
     > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
   echo "handover $name: $(head -c 400 "$OUT/handover_$name.json")"
 }

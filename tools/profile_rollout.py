@@ -24,6 +24,8 @@ from collections import defaultdict
 import torch
 import warp as wp
 
+from warp_hand.asset_files import HAND_KINDS
+
 
 def build(device: str, num_envs: int, hand: str, config: str | None, init: str | None = None):
     from warp_hand.train.config import default_config, load_overrides
@@ -45,7 +47,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--device", default="cpu")
     p.add_argument("--num-envs", type=int, default=16)
-    p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    p.add_argument("--hand", default="soft", choices=HAND_KINDS)
     p.add_argument("--config", default=None, help="a train config file (as `warp-hand train --config`)")
     p.add_argument("--iterations", type=int, default=3)
     p.add_argument("--init", default=None, help="a checkpoint whose networks act (default: untrained ones)")

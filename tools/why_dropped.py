@@ -22,6 +22,8 @@ import numpy as np
 import torch
 import warp as wp
 
+from warp_hand.asset_files import HAND_KINDS
+
 wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines on stdout
 
 def exit_side(p: np.ndarray) -> str:
@@ -45,7 +47,7 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("policy")
-    p.add_argument("--hand", default="soft", choices=("soft", "skeleton"))
+    p.add_argument("--hand", default="soft", choices=HAND_KINDS)
     p.add_argument("--envs", type=int, default=128)
     p.add_argument("--config", default=None)
     p.add_argument("--device", default="cpu")

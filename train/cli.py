@@ -1,6 +1,8 @@
 """Argument parsing of `warp-hand train`."""
 from __future__ import annotations
 
+from warp_hand.asset_files import HAND_KINDS
+
 from .config import LEARNERS
 
 
@@ -19,7 +21,7 @@ def add_parser(sub) -> None:
                    help="start a new run from another run's networks (e.g. a skeleton-hand run for the soft hand, "
                         "or a run on other throws); iteration, optimizer and curriculum start afresh")
     t.add_argument("--config", default=None, metavar="FILE", help="JSON file overriding PPO settings (train/config.py)")
-    t.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    t.add_argument("--hand", default="soft", choices=HAND_KINDS)
     t.add_argument("--curriculum", default="100,200,300", help="iterations at which cube, capsule, prism join "
                                                                 "(proactive), default 100,200,300")
     t.add_argument("--reactive-policy", default=None, help="policy.pt of the reactive brain (timing learner)")

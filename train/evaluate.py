@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from warp_hand.asset_files import HAND_KINDS
 from warp_hand.evaluation import arm_jitter, play_rounds
 
 from .curriculum import ShapeCurriculum
@@ -78,7 +79,7 @@ def main(argv=None) -> int:
     p.add_argument("--episodes", type=int, default=1024)
     p.add_argument("--num-envs", type=int, default=256)
     p.add_argument("--device", default="cpu")
-    p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    p.add_argument("--hand", default="soft", choices=HAND_KINDS)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--env", default=None, metavar="JSON", help='environment overrides, e.g. \'{"route_max": 0.6}\'')
     p.add_argument("--reactive-policy", default=None)

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .asset_files import HAND_KINDS
 from .catching import SHAPES, ThrowError, make_throws, run_catches
 from .output_dir import check_out_dir, staged_output
 from .policies import PolicyError, load_brains
@@ -30,7 +31,7 @@ def add_parser(sub) -> None:
                    help="start of the throw [m], world (+y up, the character faces +z; default: drawn, 2-3 m away)")
     c.add_argument("--speed", type=float, default=2.0, help="horizontal speed of the throw [m/s], default 2")
     c.add_argument("--seed", type=int, default=0)
-    c.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    c.add_argument("--hand", default="soft", choices=HAND_KINDS)
     c.add_argument("--policies", default=None, metavar="DIR", help="policy folder (default: the shipped ones)")
     c.add_argument("--meta", default="auto", choices=["auto", "trained", "heuristic"],
                    help="timing brain: trained (timing.pt), heuristic (the thesis's 24 cm rule), or auto (default): "

@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .asset_files import HAND_KINDS
+
 
 def _device_ok(name: str) -> str | None:
     import warp as wp
@@ -26,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     t.add_argument("--speed", type=float, default=2.0, help="throw speed [m/s], default 2")
     t.add_argument("--duration", type=float, default=1.0, help="simulated seconds, default 1")
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
-    t.add_argument("--hand", default="soft", choices=["soft", "skeleton"], help="default soft (the thesis's model)")
+    t.add_argument("--hand", default="soft", choices=HAND_KINDS, help="default soft (the thesis's model)")
     from .catch_cmd import add_parser as add_catch
 
     add_catch(sub)

@@ -24,6 +24,7 @@ import json
 import numpy as np
 import torch
 
+from .asset_files import HAND_KINDS
 from .envs.timing import TimingEnv
 
 FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "in_front", "held")
@@ -93,7 +94,7 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(prog="warp-hand handover", description=__doc__.split("\n\n")[0])
     p.add_argument("--throws", type=int, default=256)
-    p.add_argument("--hand", choices=("soft", "skeleton"), default="skeleton")
+    p.add_argument("--hand", choices=HAND_KINDS, default="skeleton")
     p.add_argument("--policies", default=None, help="folder of reactive.pt and proactive_<hand>.pt (default: shipped)")
     p.add_argument("--meta", choices=("heuristic", "trained"), default="heuristic")
     p.add_argument("--proactive", choices=("heuristic", "trained"), default="trained")

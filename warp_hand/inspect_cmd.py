@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .asset_files import HAND_KINDS
 from .model import HandBuilder
 from .rotations import quat_to_matrix
 from .scenarios import PALM_UP_FLAT, press_start, settle_hand
@@ -118,7 +119,7 @@ def run_inspect(a) -> int:
 def add_parser(sub) -> None:
     i = sub.add_parser("inspect", help="view the hand, soft layer and object in pyvista (PNG, MP4 or GIF)",
                        description=__doc__)
-    i.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    i.add_argument("--hand", default="soft", choices=HAND_KINDS)
     i.add_argument("--scenario", default="rest", choices=["rest", "press"])
     i.add_argument("--shape", default="cube", choices=["sphere", "cube", "capsule", "prism"],
                    help="the object (press scenario), default cube")

@@ -26,6 +26,8 @@ import numpy as np
 import torch
 import warp as wp
 
+from .asset_files import HAND_KINDS
+
 ENVS = ("reactive", "proactive", "timing")
 
 
@@ -97,7 +99,7 @@ def main(argv=None) -> int:
     p.add_argument("--episodes", type=int, default=10_000, help="episodes per environment (default 10000)")
     p.add_argument("--envs", default=",".join(ENVS), help="comma-separated, from reactive,proactive,timing")
     p.add_argument("--num-envs", type=int, default=4096, help="parallel envs (default 4096)")
-    p.add_argument("--hand", default="soft", choices=["soft", "skeleton"])
+    p.add_argument("--hand", default="soft", choices=HAND_KINDS)
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--energy-every", type=int, default=25, help="steps between energy samples (default 25)")

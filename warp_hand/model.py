@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import warp as wp
 
-from .asset_files import load_json
+from .asset_files import HAND_KINDS, MUSCLE_FILES, asset_path, load_json
 from .inertia import capsule_inertia_y
 from .objects import ObjectTable
 from .rotations import AXES, quat_from_euler_zxy
@@ -400,16 +400,18 @@ class HandBuilder:
     """Reads the model files and builds a HandModel for num_envs envs on a device.
 
     hand="soft" (the thesis's model, Section 4.1) adds the muscle layer of assets/muscles.npz;
-    hand="skeleton" is the bones alone (the comparison of Section 6.5), through the same kernels."""
+    hand="skeleton" is the bones alone (the comparison of Section 6.5), through the same kernels;
+    hand="soft_heel" is the soft hand with its lumbricales reaching over the heel of the palm
+    (assets/muscles_heel.npz, same point count; assets/build_muscles.py says why)."""
 
     def __init__(self, hand: str = "soft", sim: dict | None = None, objects: dict | None = None,
                  hand_doc: dict | None = None):
-        if hand not in ("soft", "skeleton"):
-            raise ValueError(f"hand must be 'soft' or 'skeleton', not {hand!r}")
+        if hand not in HAND_KINDS:
+            raise ValueError(f"hand must be one of {', '.join(HAND_KINDS)}, not {hand!r}")
         self.spec = load_hand_spec(hand_doc)
         self.params = SimParams.load(sim)
         self.objects = ObjectTable.load(objects)
-        self.soft = SoftSpec.load(self.spec) if hand == "soft" else None
+        self.soft = SoftSpec.load(self.spec, asset_path(MUSCLE_FILES[hand])) if hand in MUSCLE_FILES else None
         self.sensors = SensorSpec.load(self.spec)
         if self.soft is not None:
             self.sensors = self.sensors.on_soft_layer(self.spec, self.soft, self.params.point_radius)

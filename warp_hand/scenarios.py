@@ -133,3 +133,21 @@ def press_start(sim: HandSim, settled: np.ndarray | None, wrist_pos=(0.0, 1.0, 0
     if pts:
         sim.state.soft_pos.assign(pts[0][None].astype(np.float32))
     return c0
+
+
+def tilted_palm_track(sim: HandSim, tilt_deg: float, seconds: float = 1.0, every: int = 10,
+                      wrist_pos=(0.0, 1.0, 0.0)) -> list[float]:
+    """env 0's object set on the open palm-up hand (press_start) turned about its x axis so that the fingers
+    rise by tilt_deg (gravity along the palm towards the wrist at sin(tilt) g), then left alone. Returns the
+    object's palm-frame y [m] (from the wrist towards the fingers) after every `every` steps; below about 0 it
+    has gone over the heel of the hand."""
+    rot = quat_mul(quat_axis_angle([1.0, 0.0, 0.0], math.radians(tilt_deg)), PALM_UP_FLAT)
+    settled = settle_hand(sim, wrist_pos=wrist_pos, wrist_rot=rot)
+    press_start(sim, settled if sim.model.num_points else None, wrist_pos=wrist_pos, wrist_rot=rot)
+    R = quat_to_matrix(rot)
+    ys = []
+    for k in range(int(round(seconds / (sim.substeps * sim.model.params.dt)))):
+        sim.step()
+        if k % every == every - 1:
+            ys.append(float((R.T @ (sim.state.obj_pos.numpy()[0] - np.asarray(wrist_pos)))[1]))
+    return ys

@@ -45,7 +45,7 @@ class ProactiveConfig:
     """Settings of the proactive environment (defaults from Sections 5.3 and 6.1)."""
 
     hand: str = "soft"
-    """'soft' (the thesis's model) or 'skeleton'."""
+    """'soft' (the thesis's model), 'skeleton' or 'soft_heel' (the soft layer over the heel of the palm too)."""
     shapes: tuple[int, ...] = (0, 1, 2, 3)
     """Shape ids that may be thrown (0 sphere, 1 cube, 2 capsule, 3 prism); the curriculum narrows it."""
     decision_hz: float = 25.0

@@ -12,6 +12,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from ..asset_files import HAND_KINDS
+
 
 @dataclass(frozen=True)
 class Limit:
@@ -42,7 +44,7 @@ class Limit:
 POSITIVE = Limit(lo=0.0, lo_open=True)
 NON_NEGATIVE = Limit(lo=0.0)
 RANGE = Limit(lo=0.0, lo_open=True, ordered=True)  # a (low, high) pair of positive values
-HANDS = Limit(choices=("soft", "skeleton"))
+HANDS = Limit(choices=HAND_KINDS)
 
 
 def _default(f: dataclasses.Field):
