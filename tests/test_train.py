@@ -164,6 +164,19 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
               init=str(root / "reactive" / "latest.pt"), progress=False)
 
 
+
+def test_init_with_the_default_curriculum_says_that_it_starts_with_spheres(trained, tmp_path, capsys):
+    """--init restarts the curriculum at lesson 0 (spheres only until iteration 100): said on stderr, and not
+    when --curriculum 0,0,0 throws every shape from the start."""
+    ckpt = str(trained[0] / "proactive" / "latest.pt")
+    summary = train("proactive", str(tmp_path / "a"), num_envs=2, max_iterations=1, hand="skeleton", init=ckpt,
+                    progress=False)
+    assert summary["curriculum"]["lesson"] == 0
+    assert "shapes [0] until iteration 100; --curriculum 0,0,0" in capsys.readouterr().err
+    train("proactive", str(tmp_path / "b"), num_envs=2, max_iterations=1, hand="skeleton", init=ckpt,
+          curriculum_starts=(0, 0, 0), progress=False)
+    assert "curriculum afresh" not in capsys.readouterr().err
+
 def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
     """--init from a 17-action brain into the thumb_x_action env: the actor gets an 18th output with zero weights
     and bias and the initial noise, the other outputs as they were; the exported policy has 18 actions and the

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -246,6 +247,10 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
         runner.alg.load(ckpt, {"actor": True, "critic": True}, strict=True)
         meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"]}
+        if curriculum is not None and curriculum.lesson < len(curriculum.starts) and rank == 0:
+            print(f"note: --init starts the shape curriculum afresh: shapes {list(curriculum.shapes())} until "
+                  f"iteration {curriculum.starts[curriculum.lesson]}; --curriculum 0,0,0 trains on every shape from "
+                  "the start", file=sys.stderr)
     start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
     steps_per_it = cfg.num_steps_per_env * num_envs
     bar = None
