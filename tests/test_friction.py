@@ -100,6 +100,7 @@ def test_block_slides_above_the_friction_angle_with_coulomb_acceleration(theta, 
     assert mu == pytest.approx(0.8, abs=0.01)
     assert -0.005 < x2[1] < -0.001 and abs(v2[0]) < 1e-4 and angle < 0.01
 
+
 def test_cube_on_close_feet_tips_over_above_atan_d_over_h():
     """Feet 1.5 cm either side of the 5 cm cube's centre: it tips over the downhill pair above
     atan(0.015 / 0.025) = 31.0 degrees (below the friction angle) and stands below it."""
