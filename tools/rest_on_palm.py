@@ -14,11 +14,10 @@ the layer (SensorSpec.on_soft_layer): this prints 4-8 touches for every shape.
 import numpy as np
 import warp as wp
 
+from warp_hand.evaluation import SHAPES
 from warp_hand.model import HandBuilder
 from warp_hand.scenarios import press_start, settle_hand
 from warp_hand.sim import HandSim
-
-SHAPES = ("sphere", "cube", "capsule", "prism")
 
 
 def main() -> None:

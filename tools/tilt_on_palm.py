@@ -19,11 +19,10 @@ import numpy as np
 import warp as wp
 
 from warp_hand.asset_files import HAND_KINDS
+from warp_hand.evaluation import SHAPES
 from warp_hand.model import HandBuilder
 from warp_hand.scenarios import tilted_palm_track
 from warp_hand.sim import HandSim
-
-SHAPES = ("sphere", "cube", "capsule", "prism")
 
 
 def palm_track(hand: str, shape: int, tilt_deg: float) -> list[float]:

@@ -8,13 +8,12 @@ import numpy as np
 import torch
 
 from warp_hand.asset_files import HAND_KINDS
-from warp_hand.evaluation import arm_jitter, play_rounds
+from warp_hand.evaluation import SHAPES, arm_jitter, play_rounds
 
 from .curriculum import ShapeCurriculum
 from .run import load_policy, make_env
 
 SUCCESS = {"reactive": "palm_hit", "proactive": "held_at_end", "timing": "held_at_end"}
-SHAPES = ("sphere", "cube", "capsule", "prism")
 
 
 def _shapes(env, learner: str) -> torch.Tensor:

@@ -17,9 +17,7 @@ import torch
 
 from .envs.settings import check_settings
 from .envs.timing import TimingConfig, TimingEnv
-from .evaluation import arm_jitter
-
-SHAPES = ("sphere", "cube", "capsule", "prism")
+from .evaluation import SHAPES, arm_jitter
 
 
 @dataclass
