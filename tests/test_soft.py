@@ -42,7 +42,6 @@ def test_muscle_meshes_are_closed_and_skinned(hand):
     assert w1.min() == 0.0 and w1.max() == 1.0
 
 
-
 def test_heel_layer_differs_only_in_lumbricales_reaching_the_metacarpal_bases():
     """soft_heel's muscles are the thesis layer's but for the lumbricales, whose proximal ends start at their
     metacarpals' bases (y about 1 cm from the wrist joint instead of 3 cm), not a third along."""

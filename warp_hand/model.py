@@ -187,13 +187,13 @@ class SoftSpec:
 
     @classmethod
     def load(cls, spec: HandSpec, path=None) -> SoftSpec:
-        from .asset_files import asset_path
         from .rotations import quat_to_matrix
 
-        d = np.load(path or asset_path("muscles.npz"))
+        path = path or asset_path(MUSCLE_FILES["soft"])
+        d = np.load(path)
         rest, bones, weights = d["rest"], d["bones"], d["weights"]
         if bones.max() >= spec.num_bones or not np.allclose(weights.sum(1), 1.0):
-            raise ValueError("muscles.npz does not fit hand.json (bone index or weights); rebuild it with "
+            raise ValueError(f"{path} does not fit hand.json (bone index or weights); rebuild it with "
                              "python assets/build_muscles.py")
         pos, rot = host_fk(spec)
         R = np.stack([quat_to_matrix(r) for r in rot])
