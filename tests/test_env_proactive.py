@@ -143,6 +143,20 @@ def test_curriculum_shapes_and_resets_only_of_finished_envs():
         pass
 
 
+def test_shape_tallies_count_each_ended_episode_under_its_shape():
+    env = make(n=8, hand="skeleton", shapes=(1, 3))
+    ended_envs = held_envs = 0
+    for _ in range(27):  # past the 25-decision episode: every env ends at least once
+        _, _, done, _ = env.step(torch.zeros(8, 17))
+        ended_envs += int(done.sum())
+        held_envs += int((done & env.last_flags["held_at_end"]).sum())
+    ended, held = env.take_shape_tallies()
+    assert sum(ended) == ended_envs >= 8 and sum(held) == held_envs
+    assert ended[0] == ended[2] == 0 and ended[1] + ended[3] == ended_envs  # only cubes and prisms were thrown
+    assert all(h <= e for h, e in zip(held, ended))
+    assert env.take_shape_tallies() == ([0.0] * 4, [0.0] * 4)  # taken: the tallies start again
+
+
 def test_random_heuristic_brain_drives_the_environment():
     from warp_hand.heuristics import RandomProactive
 

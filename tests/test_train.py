@@ -5,7 +5,7 @@ import json
 import pytest
 import torch
 from warp_hand.train.config import default_config, load_overrides
-from warp_hand.train.curriculum import LESSONS, ShapeCurriculum
+from warp_hand.train.curriculum import LESSONS, SLOTS, ShapeCurriculum
 from warp_hand.train.run import CheckpointError, read_checkpoint, train
 
 
@@ -53,6 +53,39 @@ def test_curriculum_state_round_trips():
     assert c.update(7) and c.lesson == 2
     c2 = ShapeCurriculum.from_state(json.loads(json.dumps(c.state_dict())))
     assert c2 == c and c2.shapes() == (0, 1, 2)
+
+
+def test_by_success_shares_follow_the_running_success():
+    c = ShapeCurriculum(starts=(0, 0, 0), by_success=True)
+    c.update(0)
+    assert c.shapes().count(0) == 6 and len(c.shapes()) == SLOTS  # nothing seen yet: every shape weighs 1
+    c.observe([10, 10, 0, 4], [9, 5, 0, 4])  # held 90%, 50%, -, 100%: weights 0.1, 0.5, 1 (unseen), 0.1 (floor)
+    assert c.success == [0.9, 0.5, None, 1.0]
+    table = c.shapes()
+    assert [table.count(s) for s in range(4)] == [2, 7, 13, 2] and len(table) == SLOTS
+    c.observe([10, 0, 0, 0], [4, 0, 0, 0])  # running: 0.8 x 0.9 + 0.2 x 0.4 = 0.8; unseen shapes keep theirs
+    assert c.success[0] == pytest.approx(0.8) and c.success[1:] == [0.5, None, 1.0]
+    c2 = ShapeCurriculum.from_state(json.loads(json.dumps(c.state_dict())))
+    assert c2 == c and c2.shapes() == c.shapes()
+    old = ShapeCurriculum.from_state({"starts": [1, 2, 3], "lesson": 1})  # a checkpoint from before by_success
+    assert not old.by_success and old.shapes() == (0, 1)
+    assert ShapeCurriculum(starts=(0, 5, 9), lesson=0, by_success=True).shapes() == (0,)  # one shape: no table
+
+
+def test_by_success_training_keeps_its_running_success_in_the_checkpoint(tmp_path):
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text('{"shape_sampling": "by_success", "num_steps_per_env": 26}')  # > one 25-step episode per env
+    out = tmp_path / "p"
+    summary = train("proactive", str(out), num_envs=8, max_iterations=2, hand="skeleton", config=str(cfg),
+                    curriculum_starts=(0, 0, 0), progress=False)
+    state = summary["curriculum"]
+    assert state["by_success"] and state["lesson"] == 3
+    seen = [x for x in state["success"] if x is not None]
+    assert seen and all(0.0 <= x <= 1.0 for x in seen)
+    assert read_checkpoint(str(out / "latest.pt"), "proactive")["curriculum"] == state
+    cfg.write_text('{"shape_sampling": "by_luck"}')
+    with pytest.raises(ValueError, match="shape_sampling must be one of uniform, by_success"):
+        load_overrides(default_config("proactive"), str(cfg))
 
 
 def test_bad_checkpoints_and_configs_are_clear_errors(trained, tmp_path):

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# The palm-up soft runs in one GPU call after staging call 1 (written in session 8 as device_session8.sh; session 9 added
-# the soft_heel arms). Carry [".devpkgs/b", "runs/init8"]: the soft brains' checkpoints
+# The palm-up soft runs in one GPU call after staging call 1 (written in session 8 as device_session8.sh; sessions 9 and 10
+# changed its arms). Carry [".devpkgs/b", "runs/init8"]: the soft brains' checkpoints
 # without their optimizer state, runs/proactive_soft_gpu and runs/s6_soft_thesis's latest.pt, 1.2 MB each, since the
 # full ones put the carry over its 64 MiB): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
-# each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms are two
-# pairs, the thesis's layer (hand soft) against the layer over the heel of the palm (soft_heel), palm-up: on the
-# pipeline's throws from the shipped soft brain, and on the thesis's throws from the soft thesis-throw brain.
-#   [ARMS="name:config:init[:hand] ..."] bash tools/device_palm_up.sh MINUTES
+# each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms
+# (session 10), palm-up on the thesis's throws from the soft thesis-throw brain, soft hand: every shape thrown
+# equally often from the start (palm), by success (palm_bys, train/curriculum.py), and spheres first with the
+# others joining at iterations 10, 20, 30 (palm_sph; session 9's CPU run that held 77% of the spheres).
+#   [ARMS="name:config:init[:hand[:curriculum]] ..."] bash tools/device_palm_up.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
 FINAL=${OUT:-/tmp/out}; minutes=${1:-3}
@@ -23,10 +24,11 @@ timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main(
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
 pipe=train/configs/proactive_pipeline_palm_up.json; thesis=train/configs/proactive_palm_up.json
-ARMS=${ARMS:-"palm_pipe:$pipe:runs/init8/soft_gpu.pt palm_pipe_heel:$pipe:runs/init8/soft_gpu.pt:soft_heel
-palm:$thesis:runs/init8/soft_thesis.pt palm_heel:$thesis:runs/init8/soft_thesis.pt:soft_heel"}
+bys=train/configs/proactive_palm_up_by_success.json
+ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_bys:$bys:runs/init8/soft_thesis.pt
+palm_sph:$thesis:runs/init8/soft_thesis.pt:soft:10,20,30"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
 pipeline_handover shipped; pack
-for arm in $ARMS; do IFS=: read -r name cfg init hand <<< "$arm"; pipeline_handover $name "${hand:-soft}"; pack; done
+for arm in $ARMS; do IFS=: read -r name cfg init hand curr <<< "$arm"; pipeline_handover $name "${hand:-soft}"; pack; done

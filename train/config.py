@@ -5,6 +5,8 @@ import copy
 import json
 from dataclasses import asdict, dataclass, field, fields
 
+from .curriculum import SAMPLING
+
 LEARNERS = ("reactive", "proactive", "timing")
 
 
@@ -37,6 +39,9 @@ class PPOConfig:
     schedule: str = "fixed"
     checkpoint_every: int = 50
     """Iterations between checkpoints."""
+    shape_sampling: str = "uniform"
+    """Proactive: "uniform" throws the lesson's shapes equally often; "by_success" throws each the more often
+    the less of it the brain held lately (train/curriculum.py)."""
     env: dict = field(default_factory=dict)
     """Overrides of the environment's settings (fields of ReactiveConfig, ProactiveConfig or TimingConfig),
     e.g. {"route_max": 0.5}; lists become tuples."""
@@ -56,7 +61,6 @@ class PPOConfig:
             "actor": {**copy.deepcopy(mlp), "distribution_cfg": self._distribution()},
             "critic": copy.deepcopy(mlp),
         }
-
 
     def _distribution(self) -> dict:
         cfg = {"class_name": "GaussianDistribution", "init_std": self.init_noise_std}
@@ -105,4 +109,7 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
         values[key] = value
     if values["max_noise_std"] < 0.0:
         raise ValueError(f"config file {path!r}: max_noise_std must be >= 0 (0: no cap), not {values['max_noise_std']}")
+    if values["shape_sampling"] not in SAMPLING:
+        raise ValueError(f"config file {path!r}: shape_sampling must be one of {', '.join(SAMPLING)}, "
+                         f"not {values['shape_sampling']!r}")
     return PPOConfig(**values)

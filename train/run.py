@@ -17,9 +17,10 @@ import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from warp_hand.envs.settings import check_settings
+from warp_hand.evaluation import SHAPES
 
 from .config import default_config, load_overrides
-from .curriculum import ShapeCurriculum
+from .curriculum import LESSONS, ShapeCurriculum
 
 FORMAT_VERSION = 1
 
@@ -231,6 +232,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         if curriculum is not None and infos["curriculum"]:
             curriculum = ShapeCurriculum.from_state(infos["curriculum"])
         hand = infos["meta"]["hand"]
+    if curriculum is not None:  # the config file's choice, also on --resume
+        curriculum.by_success = cfg.shape_sampling == "by_success"
     env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
             "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs, "world_size": size}
@@ -269,8 +272,23 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             writer.add_scalar("Perf/env_steps_per_s", rate, it)
             if curriculum is not None:
                 writer.add_scalar("Curriculum/lesson", curriculum.lesson, it)
-        if curriculum is not None and curriculum.update(it + 1):
-            env.set_shapes(curriculum.shapes())
+        if curriculum is not None:
+            ended, held = env.take_shape_tallies()
+            if size > 1:  # every rank's episodes, so that the ranks keep one curriculum
+                tally = torch.tensor([ended, held], device=torch_device)
+                torch.distributed.all_reduce(tally)
+                ended, held = tally.tolist()
+            curriculum.observe(ended, held)
+            if writer is not None:
+                for s, name in enumerate(SHAPES):
+                    if ended[s] > 0:
+                        writer.add_scalar(f"Curriculum/held_{name}", held[s] / ended[s], it)
+            if curriculum.update(it + 1) or curriculum.by_success:
+                env.set_shapes(curriculum.shapes())
+                if writer is not None and curriculum.by_success:
+                    table = curriculum.shapes()
+                    for s in LESSONS[curriculum.lesson]:
+                        writer.add_scalar(f"Curriculum/share_{SHAPES[s]}", table.count(s) / len(table), it)
         if bar is not None:
             bar.set_postfix(env_steps_s=f"{rate:,.0f}", lesson=curriculum.lesson if curriculum else "-")
             bar.update(1)

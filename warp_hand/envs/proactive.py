@@ -197,6 +197,9 @@ class ProactiveEnv(BatchedVecEnv):
         self._steps_t = wp.to_torch(self._steps)
         self._actions = wp.zeros((n, self.num_actions), dtype=float, device=d)
         self._actions_t = wp.to_torch(self._actions)
+        k = len(table)
+        self._shape_ended = torch.zeros(k, device=self.device)  # episodes ended / held at the end, per shape id,
+        self._shape_held = torch.zeros(k, device=self.device)  # since the last take_shape_tallies()
         self._reset_done()
         self._observe()
 
@@ -215,6 +218,14 @@ class ProactiveEnv(BatchedVecEnv):
             raise ValueError(f"shapes must be ids among {self.model.objects.describe()}, not {shapes}")
         self.cfg.shapes = shapes
         self._allowed = wp.array(shapes, dtype=int, device=self.model.device)
+
+    def take_shape_tallies(self) -> tuple[list[float], list[float]]:
+        """Episodes ended and held at the end per shape id since the last call (the curriculum's by-success
+        shares read them once per iteration); the tallies start again from zero."""
+        ended, held = self._shape_ended.tolist(), self._shape_held.tolist()
+        self._shape_ended.zero_()
+        self._shape_held.zero_()
+        return ended, held
 
     # --- VecEnv contract -------------------------------------------------------------------------
     def step(self, actions: torch.Tensor):
@@ -236,9 +247,13 @@ class ProactiveEnv(BatchedVecEnv):
         reward = torch.where(bad, torch.zeros_like(terms[:, 0]), wp.to_torch(self._reward))
         reward = torch.nan_to_num(reward, nan=0.0, posinf=0.0, neginf=0.0)
         terminated = wp.to_torch(self._terminated).bool() | bad
-        return self._finish_step(reward, terms, TERMS, terminated,
-                                 {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated},
-                                 {"/episode/nonfinite_resets": bad.float().sum()})
+        shape = wp.to_torch(m.obj_shape).long()  # this episode's shapes (the resets below draw new ones)
+        out = self._finish_step(reward, terms, TERMS, terminated,
+                                {"held_at_end": wp.to_torch(self._held).bool(), "dropped": terminated},
+                                {"/episode/nonfinite_resets": bad.float().sum()})
+        self._shape_ended.scatter_add_(0, shape, self.last_done.float())
+        self._shape_held.scatter_add_(0, shape, self.last_flags["held_at_end"].float())
+        return out
 
     # --- internals -------------------------------------------------------------------------------
     def _reset(self, mask: torch.Tensor) -> None:
