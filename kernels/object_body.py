@@ -13,7 +13,8 @@ damping, capped so that c_t |u_t| <= mu fn at the current slip speed.
 Bone contacts use the bone's velocity as w_i. A soft point (kernels.soft) moves under the contact
 force itself, v_p' = v_p* - h f / m_eff; putting that into f_i gives the same form with
 w_i = v_p*, A_i scaled by 1 / (1 + h a / m_eff) along each axis (a = that axis's entry of A_i) and
-k pen n scaled like the normal axis: the point's compliance in series with the contact.
+k pen n scaled like the normal axis: the point's compliance in series with the contact (the friction cap
+applies to the tangential entry after this scaling).
 """
 import warp as wp
 
@@ -48,11 +49,13 @@ def clamp_coulomb(f: wp.vec3, n: wp.vec3, mu: float):
 def soft_contact_matrix(u: wp.vec3, n: wp.vec3, pen: float, kn: float, dn: float, mu: float, ct_max: float,
                         h: float, m_eff: float):
     """A_i and the spring force k pen of a soft point contact, each axis in series with the point's
-    own compliance h / m_eff."""
+    own compliance h / m_eff. The friction's Coulomb cap (mu f_n / |u_t|) bounds the series value itself: capping
+    c_t first and then putting it in series gave 1 / (1 + h c_t / m_eff) of mu f_n, so objects crept and slid on
+    the soft points below the friction angle (tests/test_soft_friction.py; fixed in session 10)."""
     a_n = kn * h + dn
-    ct = friction_damping(u, n, pen, kn, dn, mu, ct_max)
     sn = 1.0 / (1.0 + h * a_n / m_eff)
-    return contact_matrix(n, a_n * sn, ct / (1.0 + h * ct / m_eff)), kn * pen * sn
+    ct = friction_damping(u, n, pen, kn, dn, mu, ct_max / (1.0 + h * ct_max / m_eff))
+    return contact_matrix(n, a_n * sn, ct), kn * pen * sn
 
 
 @wp.func
