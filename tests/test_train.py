@@ -125,6 +125,24 @@ def test_max_minutes_stops_early_and_still_exports(tmp_path):
     assert (tmp_path / "r" / "policy.pt").is_file() and (tmp_path / "r" / "model_0.pt").is_file()
 
 
+def test_evaluate_noise_is_seeded_gaussian_around_the_mean_action(capsys):
+    """--noise-std S: the policy's action plus N(0, S) noise, the same for the same seed; a negative S is an
+    error (exit 2)."""
+    from warp_hand.train.evaluate import _noisy
+    from warp_hand.train.evaluate import main as evaluate_main
+
+    def mean(obs):
+        return torch.full((obs.shape[0], 17), 0.25)
+
+    obs = torch.zeros(4000, 3)
+    a, b = _noisy(mean, 0.1, seed=5)(obs), _noisy(mean, 0.1, seed=5)(obs)
+    assert torch.equal(a, b) and not torch.equal(a, _noisy(mean, 0.1, seed=6)(obs))
+    assert (a - 0.25).mean().abs() < 0.002 and (a - 0.25).std().item() == pytest.approx(0.1, rel=0.01)
+    with pytest.raises(SystemExit) as e:
+        evaluate_main(["proactive", "x.pt", "--noise-std", "-0.1"])
+    assert e.value.code == 2 and "--noise-std must be >= 0" in capsys.readouterr().err
+
+
 def test_evaluate_plays_one_episode_per_env_and_round(trained):
     """Success per shape counts each env's first episode of a round; against an independent count of palm
     hits from the same envs and seed stepped by hand."""

@@ -6,9 +6,10 @@
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
 # each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms
-# (session 10), palm-up on the thesis's throws from the soft thesis-throw brain, soft hand: every shape thrown
-# equally often from the start (palm), by success (palm_bys, train/curriculum.py), and spheres first with the
-# others joining at iterations 10, 20, 30 (palm_sph; session 9's CPU run that held 77% of the spheres).
+# (session 10), palm-up on the thesis's throws from the soft thesis-throw brain, soft hand, every shape from the
+# start: the exploration std capped at 0.1 (palm, as before), at 0.03 (palm_std003: at 0.1 the training rollouts
+# of the sphere brain runs/s9_base held no sphere, its mean action 73%), and at 0.03 with by-success shares
+# (palm_std003_bys, train/curriculum.py).
 #   [ARMS="name:config:init[:hand[:curriculum]] ..."] bash tools/device_palm_up.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -24,9 +25,9 @@ timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main(
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
 pipe=train/configs/proactive_pipeline_palm_up.json; thesis=train/configs/proactive_palm_up.json
-bys=train/configs/proactive_palm_up_by_success.json
-ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_bys:$bys:runs/init8/soft_thesis.pt
-palm_sph:$thesis:runs/init8/soft_thesis.pt:soft:10,20,30"}
+low=train/configs/proactive_palm_up_std003.json; lowbys=train/configs/proactive_palm_up_std003_by_success.json
+ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_std003:$low:runs/init8/soft_thesis.pt
+palm_std003_bys:$lowbys:runs/init8/soft_thesis.pt"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)

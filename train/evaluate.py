@@ -1,7 +1,9 @@
 """Deterministic evaluation of a trained policy in its environment: success per shape over finished episodes.
 
 Success is the learner's episode flag: palm_hit (reactive), held_at_end (proactive, timing). The policy
-file is the TorchScript policy.pt that training exports (the mean action, no exploration noise)."""
+file is the TorchScript policy.pt that training exports (the mean action, no exploration noise). With
+--noise-std S the actions get Gaussian noise of std S (seeded), as in training's rollouts with the std capped
+at S: what the learner's own episodes look like."""
 from __future__ import annotations
 
 import numpy as np
@@ -26,15 +28,26 @@ def _shapes(env, learner: str) -> torch.Tensor:
     return wp.to_torch(env.model.obj_shape).long().clone()
 
 
+def _noisy(act, std: float, seed: int):
+    gen = torch.Generator().manual_seed(seed)
+
+    def noisy(obs):
+        a = act(obs)
+        return a + std * torch.randn(a.shape, generator=gen).to(a.device)
+    return noisy
+
+
 def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int = 1024, device: str = "cpu",
              hand: str = "soft", seed: int = 1, env_overrides: dict | None = None, policies: dict | None = None,
-             max_steps: int = 100_000) -> dict:
+             max_steps: int = 100_000, noise_std: float = 0.0) -> dict:
     """{"success": overall share, "episodes": n, "per_shape": {shape: {"episodes", "success"}}} over rounds of
     num_envs episodes, one per env, until at least `episodes` (all four shapes thrown; the seed differs from
     training's default 0, so the throws are new)."""
     env = make_env(learner, num_envs, device, seed, hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), policies or {},
                    env_overrides)
     act = load_policy(policy_path, env.obs_dim, env.num_actions, learner)
+    if noise_std > 0.0:
+        act = _noisy(act, noise_std, seed)
     flag = SUCCESS[learner]
     count = np.zeros(4, dtype=int)
     wins = np.zeros(4, dtype=int)
@@ -60,6 +73,8 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
            for k in range(4) if count[k] > 0}
     res = {"learner": learner, "policy": policy_path, "episodes": int(count.sum()),
            "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
+    if noise_std > 0.0:
+        res["noise_std"] = noise_std
     if learner == "reactive":
         a = np.concatenate(angles)
         res["arm_jitter_per_s"] = float(np.concatenate(jitters).mean())
@@ -83,9 +98,13 @@ def main(argv=None) -> int:
     p.add_argument("--env", default=None, metavar="JSON", help='environment overrides, e.g. \'{"route_max": 0.6}\'')
     p.add_argument("--reactive-policy", default=None)
     p.add_argument("--proactive-policy", default=None)
+    p.add_argument("--noise-std", type=float, default=0.0,
+                   help="Gaussian noise of this std on every action (training's rollouts); default 0: the mean")
     a = p.parse_args(argv)
     if a.episodes < 1 or a.num_envs < 1:
         p.error("--episodes and --num-envs must be at least 1")
+    if not a.noise_std >= 0.0:
+        p.error(f"--noise-std must be >= 0, not {a.noise_std}")
     try:
         env = json.loads(a.env) if a.env else None
     except json.JSONDecodeError as exc:
@@ -104,7 +123,7 @@ def main(argv=None) -> int:
     wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines
     try:
         res = evaluate(a.learner, a.policy, a.num_envs, a.episodes, a.device, a.hand, a.seed, env,
-                       {"reactive": a.reactive_policy, "proactive": a.proactive_policy})
+                       {"reactive": a.reactive_policy, "proactive": a.proactive_policy}, noise_std=a.noise_std)
     except (ValueError, CheckpointError) as exc:
         p.error(str(exc))
     print(json.dumps(res, indent=1))
