@@ -83,6 +83,9 @@ def test_by_success_training_keeps_its_running_success_in_the_checkpoint(tmp_pat
     seen = [x for x in state["success"] if x is not None]
     assert seen and all(0.0 <= x <= 1.0 for x in seen)
     assert read_checkpoint(str(out / "latest.pt"), "proactive")["curriculum"] == state
+    cfg.write_text('{"schedule": "cosine"}')
+    with pytest.raises(ValueError, match="schedule must be fixed or adaptive"):
+        load_overrides(default_config("proactive"), str(cfg))
     cfg.write_text('{"shape_sampling": "by_luck"}')
     with pytest.raises(ValueError, match="shape_sampling must be one of uniform, by_success"):
         load_overrides(default_config("proactive"), str(cfg))

@@ -37,6 +37,8 @@ class PPOConfig:
     num_mini_batches: int = 4
     max_grad_norm: float = 1.0
     schedule: str = "fixed"
+    """rsl-rl's learning rate schedule: "fixed", or "adaptive" (scaled each update to keep the policy's KL step
+    near 0.01)."""
     checkpoint_every: int = 50
     """Iterations between checkpoints."""
     shape_sampling: str = "uniform"
@@ -109,6 +111,9 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
         values[key] = value
     if values["max_noise_std"] < 0.0:
         raise ValueError(f"config file {path!r}: max_noise_std must be >= 0 (0: no cap), not {values['max_noise_std']}")
+    if values["schedule"] not in ("fixed", "adaptive"):
+        raise ValueError(f"config file {path!r}: schedule must be fixed or adaptive (rsl-rl's learning rate "
+                         f"schedules), not {values['schedule']!r}")
     if values["shape_sampling"] not in SAMPLING:
         raise ValueError(f"config file {path!r}: shape_sampling must be one of {', '.join(SAMPLING)}, "
                          f"not {values['shape_sampling']!r}")
