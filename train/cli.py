@@ -14,7 +14,8 @@ def add_parser(sub) -> None:
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")
     t.add_argument("--num-envs", type=int, default=64)
     t.add_argument("--seed", type=int, default=0)
-    t.add_argument("--max-iterations", type=int, default=100)
+    t.add_argument("--max-iterations", type=int, default=100,
+                   help="iterations to train in this call (with --resume: this many more than the checkpoint's)")
     t.add_argument("--resume", default=None, metavar="CHECKPOINT",
                    help="continue from a checkpoint (e.g. OUT/latest.pt)")
     t.add_argument("--init", default=None, metavar="CHECKPOINT",
