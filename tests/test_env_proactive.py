@@ -47,6 +47,26 @@ def test_actions_follow_table_5_1():
         assert math.isclose(q[1, link], min(max(q0[1, link] + step, lo), hi1), abs_tol=1e-5), act["dof"]
 
 
+def test_signed_actions_open_the_add_absolute_dofs_too():
+    """ProactiveConfig.signed_actions: a negative action opens every DOF (Table 5.1's add-absolute ones as well),
+    within the same clamps; a positive one moves them as the default does."""
+    plain, env = make(n=2, hand="skeleton"), make(n=2, hand="skeleton", signed_actions=True)
+    spec = env.model.spec
+    a = torch.full((2, 17), 0.5)
+    for e in (plain, env):
+        e.step(a)  # both close by 30 degrees
+    assert np.allclose(plain.sim.control.q_target.numpy(), env.sim.control.q_target.numpy())
+    q0 = env.sim.control.q_target.numpy().copy()
+    for e in (plain, env):
+        e.step(-0.25 * a / 0.5)
+    q, q_plain = env.sim.control.q_target.numpy(), plain.sim.control.q_target.numpy()
+    flexions = [spec.link_index(act["dof"]) for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"]
+    assert flexions and np.all(q[:, flexions] < q0[:, flexions])  # opened
+    assert np.all(q_plain[:, flexions] >= q0[:, flexions]) and np.any(q_plain[:, flexions] > q0[:, flexions])
+    lo = np.radians([act["clamp"][0] for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"])
+    assert np.allclose(q[:, flexions], np.maximum(q0[:, flexions] - math.radians(15.0), lo), atol=1e-5)
+
+
 def test_thumb_x_action_is_an_18th_action_on_tmc_x_within_its_range():
     """ProactiveConfig.thumb_x_action: the first 17 actions move what Table 5.1 says, the 18th adds a x 60
     degrees (signed) to TMC.x's target, clamped to [0, 60] degrees; without it TMC.x's target stays at the

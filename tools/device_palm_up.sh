@@ -7,10 +7,10 @@
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
 # each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms
 # (session 10), palm-up on the thesis's throws from the soft thesis-throw brain, soft hand, every shape from the
-# start: the exploration std capped at 0.1 with the fixed learning rate (palm, as before), with rsl-rl's adaptive
-# one (palm_a, KL 0.01), and capped at 0.03 with the adaptive rate (palm_std003a: at 0.1 the training rollouts
-# of the sphere brain runs/s9_base held no sphere, its mean action 73%; at 0.03 with the fixed rate a CPU run
-# fell to 2%).
+# start, the exploration std capped at 0.1: from that brain (palm, as before), and from scratch with Table 5.1's
+# add-absolute actions (palm_scratch) and with signed ones (palm_signed, ProactiveConfig.signed_actions: at std
+# 0.1 the add-absolute actions' noise closes the fingers about 5 degrees a decision, and the rollouts of the
+# sphere brain runs/s9_base held no sphere where its mean action holds 73%).
 #   [ARMS="name:config:init[:hand[:curriculum]] ..."] bash tools/device_palm_up.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -26,9 +26,8 @@ timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main(
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
 pipe=train/configs/proactive_pipeline_palm_up.json; thesis=train/configs/proactive_palm_up.json
-low=train/configs/proactive_palm_up_std003_adaptive.json; adaptive=train/configs/proactive_palm_up_adaptive.json
-ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_a:$adaptive:runs/init8/soft_thesis.pt
-palm_std003a:$low:runs/init8/soft_thesis.pt"}
+signed=train/configs/proactive_palm_up_signed.json
+ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_scratch:$thesis:none palm_signed:$signed:none"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)

@@ -4,7 +4,7 @@
 # Each arm trains `warp-hand train proactive --hand HAND --num-envs 4096 --seed 0 --config CONFIG` (HAND the arm's
 # fourth field, default soft; e.g. soft_heel) from the
 # networks of INIT (--init INIT --curriculum CURRICULUM, the arm's fifth field, default 0,0,0: every shape from the
-# start); --resume continues every arm from /tmp/runs/NAME/latest.pt.
+# start; INIT "none": from scratch); --resume continues every arm from /tmp/runs/NAME/latest.pt.
 # Default arms (session 4's A/B, one setting apart, both from the GPU run that made
 # assets/policies/proactive_soft.pt):
 #   capped:   train/configs/proactive_pipeline_std01.json (exploration std capped at 0.1)
@@ -19,6 +19,7 @@ mkdir -p "$OUT"
 for arm in $ARMS; do
   IFS=: read -r name cfg init hand curr <<< "$arm"
   if [ "$mode" = "--resume" ]; then start=(--resume "/tmp/runs/$name/latest.pt")
+  elif [ "$init" = none ]; then start=(--curriculum "${curr:-0,0,0}")  # from scratch
   else start=(--init "$init" --curriculum "${curr:-0,0,0}"); fi
   RUN=$name bash tools/device_train.sh "$minutes" proactive --hand "${hand:-soft}" --num-envs 4096 --seed 0 --config "$cfg" \
     --max-iterations 100000 \

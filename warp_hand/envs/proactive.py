@@ -87,6 +87,12 @@ class ProactiveConfig:
     the hand (our addition; TRAINING.md, "Open problems"). Signed, unlike the finger flexions: with an
     add-absolute action the exploration noise alone (std 0.1: about 5 degrees a decision) would close the thumb
     across the palm within half an episode whatever the brain's mean says."""
+    signed_actions: bool = False
+    """False (the thesis, Table 5.1): 13 of the 17 actions add |a| x action_strength_deg, so they only close.
+    True: every action adds a x action_strength_deg, signed (our addition, session 10): with add-absolute
+    actions the exploration noise closes each of those DOFs by E|N(0, std)| x 60 degrees a decision whatever the
+    mean says (std 0.1: about 5 degrees, 120 over an episode; the rollouts at std 0.1 of a brain that holds 73% of
+    the spheres with its mean action held none, TRAINING.md); signed, the noise is a random walk about the mean."""
     max_distance: float = 0.24
     drop_penalty: float = 4.0
     """r_distance when the object leaves max_distance (thesis: 1). With 1, throwing the object away is
@@ -118,14 +124,14 @@ def num_actions(env_overrides: dict) -> int:
 
 class ActionTable:
     """Table 5.1 on the device: which DOF each of the 17 actions moves, add-absolute flags, clamps; with thumb_x
-    an 18th, THUMB_X_ACTION."""
+    an 18th, THUMB_X_ACTION; with signed no action is add-absolute (ProactiveConfig.signed_actions)."""
 
-    def __init__(self, model, thumb_x: bool = False):
+    def __init__(self, model, thumb_x: bool = False, signed: bool = False):
         spec = model.spec
         link, add_abs, lo, hi, hi_link, hi_off = [], [], [], [], [], []
         for a in [*spec.actions, *([THUMB_X_ACTION] if thumb_x else [])]:
             link.append(spec.link_index(a["dof"]))
-            add_abs.append(int(a["add_abs"]))
+            add_abs.append(int(a["add_abs"] and not signed))
             lo.append(math.radians(a["clamp"][0]))
             bound = a["clamp"][1]
             if isinstance(bound, str):  # "TMC.z+20": the upper bound follows another DOF
@@ -167,7 +173,7 @@ class ProactiveEnv(BatchedVecEnv):
         substeps = int(round(1.0 / (c.decision_hz * m.params.dt)))
         self.sim = HandSim(m, substeps=substeps)
         self.max_episode_length = int(round(c.episode_s * c.decision_hz))
-        self.actions_table = ActionTable(m, c.thumb_x_action)
+        self.actions_table = ActionTable(m, c.thumb_x_action, c.signed_actions)
         self.num_actions = self.actions_table.num_actions
         d = m.device
         table = m.objects.shapes

@@ -104,10 +104,12 @@ class TimingEnv(BatchedVecEnv):
         self.reactive, self.proactive = reactive, proactive
         # the proactive environment's action table and observations, on this env's sim
         # the proactive brain sees its sensors and moves its DOFs as it was trained to (ProactiveConfig.touch_latch
-        # and thumb_x_action; a policy loaded by train.run.load_policy carries the env settings of its training)
+        # thumb_x_action and signed_actions; a policy loaded by train.run.load_policy carries the env settings of its
+        # training)
         trained = getattr(proactive, "env_overrides", {})
         self._latch = bool(trained.get("touch_latch", False))
-        self._pro_actions = ActionTable(self.model, bool(trained.get("thumb_x_action", False)))
+        self._pro_actions = ActionTable(self.model, bool(trained.get("thumb_x_action", False)),
+                                        bool(trained.get("signed_actions", False)))
         self._pro_cfg = ProactiveConfig()  # the proactive environment's action strength and reward settings
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
