@@ -60,10 +60,11 @@ def test_signed_actions_open_the_add_absolute_dofs_too():
     for e in (plain, env):
         e.step(-0.25 * a / 0.5)
     q, q_plain = env.sim.control.q_target.numpy(), plain.sim.control.q_target.numpy()
-    flexions = [spec.link_index(act["dof"]) for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"]
+    closing = [act for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"]
+    flexions = [spec.link_index(act["dof"]) for act in closing]
     assert flexions and np.all(q[:, flexions] < q0[:, flexions])  # opened
     assert np.all(q_plain[:, flexions] >= q0[:, flexions]) and np.any(q_plain[:, flexions] > q0[:, flexions])
-    lo = np.radians([act["clamp"][0] for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"])
+    lo = np.radians([act["clamp"][0] for act in closing])
     assert np.allclose(q[:, flexions], np.maximum(q0[:, flexions] - math.radians(15.0), lo), atol=1e-5)
 
 

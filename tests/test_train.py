@@ -83,12 +83,6 @@ def test_by_success_training_keeps_its_running_success_in_the_checkpoint(tmp_pat
     seen = [x for x in state["success"] if x is not None]
     assert seen and all(0.0 <= x <= 1.0 for x in seen)
     assert read_checkpoint(str(out / "latest.pt"), "proactive")["curriculum"] == state
-    cfg.write_text('{"schedule": "cosine"}')
-    with pytest.raises(ValueError, match="schedule must be fixed or adaptive"):
-        load_overrides(default_config("proactive"), str(cfg))
-    cfg.write_text('{"shape_sampling": "by_luck"}')
-    with pytest.raises(ValueError, match="shape_sampling must be one of uniform, by_success"):
-        load_overrides(default_config("proactive"), str(cfg))
 
 
 def test_bad_checkpoints_and_configs_are_clear_errors(trained, tmp_path):
@@ -105,12 +99,14 @@ def test_bad_checkpoints_and_configs_are_clear_errors(trained, tmp_path):
     cfg.write_text('{"learning_rate": 1e-3, "hidden": 16}')
     c = load_overrides(default_config("reactive"), str(cfg))
     assert c.learning_rate == 1e-3 and c.hidden == 16 and c.entropy_coef == 0.001
-    cfg.write_text('{"learnig_rate": 1e-3}')
-    with pytest.raises(ValueError, match="unknown setting 'learnig_rate'"):
-        load_overrides(default_config("reactive"), str(cfg))
-    cfg.write_text('{"hidden": "big"}')
-    with pytest.raises(ValueError, match="hidden must be int"):
-        load_overrides(default_config("reactive"), str(cfg))
+    for text, learner, message in (('{"learnig_rate": 1e-3}', "reactive", "unknown setting 'learnig_rate'"),
+                                   ('{"hidden": "big"}', "reactive", "hidden must be int"),
+                                   ('{"schedule": "cosine"}', "proactive", "schedule must be fixed or adaptive"),
+                                   ('{"shape_sampling": "by_luck"}', "proactive",
+                                    "shape_sampling must be one of uniform, by_success")):
+        cfg.write_text(text)
+        with pytest.raises(ValueError, match=message):
+            load_overrides(default_config(learner), str(cfg))
     with pytest.raises(ValueError, match="needs --reactive-policy"):
         train("timing", str(tmp_path / "t"), num_envs=2, max_iterations=1, progress=False)
 

@@ -25,7 +25,7 @@ timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/te
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
-pipe=train/configs/proactive_pipeline_palm_up.json; thesis=train/configs/proactive_palm_up.json
+thesis=train/configs/proactive_palm_up.json
 signed=train/configs/proactive_palm_up_signed.json
 ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_scratch:$thesis:none palm_signed:$signed:none"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1

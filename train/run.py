@@ -284,9 +284,9 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
                     if ended[s] > 0:
                         writer.add_scalar(f"Curriculum/held_{name}", held[s] / ended[s], it)
             if curriculum.update(it + 1) or curriculum.by_success:
-                env.set_shapes(curriculum.shapes())
+                table = curriculum.shapes()
+                env.set_shapes(table)
                 if writer is not None and curriculum.by_success:
-                    table = curriculum.shapes()
                     for s in LESSONS[curriculum.lesson]:
                         writer.add_scalar(f"Curriculum/share_{SHAPES[s]}", table.count(s) / len(table), it)
         if bar is not None:
