@@ -9,6 +9,13 @@ deflected springs, so the block moves at the viscous rate v = m g sin theta / (4
 compliance (0.38 mm/s at 20 degrees, 0.55 at 30), as on rigid feet (tests/test_friction.py); while the block
 slides, each touching point's friction is mu times its normal force.
 
+At rest (no slip, or the slow creep below the cap) the block and its points must also sit where the statics of
+that model puts them: each point displaced by its spring from the block's force and its own weight, each
+contact's penetration f_n / k_n, the block's forces and moment (taken at the points' centres, where the kernel
+applies them) balancing its weight. `rigid_block_statics` solves those equations by Newton's method (numpy, no
+kernel); the block's sink (2.3 mm on the level: 2.31 mm of spring, 0.01 mm of penalty), its pitch towards the
+slope (0.021 rad at 20 degrees) and the load moved to the downhill points follow from them.
+
 Before session 10 the cap was taken on c_t and then scaled by the point's compliance, so a capped soft contact
 gave 1 / (1 + h c_t / m_eff) of mu f_n: the block crept at 2.0 mm/s at 20 degrees and 6.9 mm/s at 30 and slid off
 at 36 (1.6 cm/s), below the friction angle atan(0.8) = 38.7 degrees.
@@ -96,7 +103,52 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     ft = np.linalg.norm(f - nrm * fn[:, None], axis=1)
     last = total % 2
     return {"pos": pos[last].numpy()[0], "vel": vel[last].numpy()[0], "tilt": tilt, "fn": fn, "ft": ft,
-            "mass": float(model.obj_mass.numpy()[0])}
+            "mass": float(model.obj_mass.numpy()[0]), "rot": rot[last].numpy()[0], "points": points[last].numpy()[0],
+            "force": f, "normal": nrm}
+
+
+def rigid_block_statics(theta_deg: float, y: float, r: dict, half: float = 0.02) -> dict:
+    """The equilibrium of the block (centre at downhill position y, from the run: creep moves it) on the four
+    points, from the model's equations alone: unknowns the normal force per downhill and per uphill point, the
+    friction per point (equal: below the cap all slip alike), the pitch phi about x and the centre's height."""
+    kp, kn, mp, rp, m, g = 100.0, 20000.0, 0.001, 0.0025, r["mass"], 9.81  # assets/sim.json soft and contact
+    th = math.radians(theta_deg)
+    grav = np.array([-g * math.sin(th), -g * math.cos(th)])  # (downhill y, z)
+    anchors = np.array([[-0.03, 0.0], [0.03, 0.0]])  # a row of two points each
+
+    def residual(x):
+        n_down, n_up, friction, phi, z = x
+        normal, tangent = np.array([-math.sin(phi), math.cos(phi)]), np.array([math.cos(phi), math.sin(phi)])
+        fn = np.array([n_down, n_up])
+        f = fn[:, None] * normal + friction * tangent  # on the block, per point
+        points = anchors + (mp * grav - f) / kp
+        lever = points - np.array([y, z])
+        face = [(points[i] - np.array([y, z]) + half * normal) @ normal + rp - fn[i] / kn for i in range(2)]
+        return np.array([2 * f[:, 0].sum() + m * grav[0], 2 * f[:, 1].sum() + m * grav[1],
+                         2 * (lever[:, 0] * f[:, 1] - lever[:, 1] * f[:, 0]).sum(), *face])
+
+    x = np.array([m * g / 4, m * g / 4, 0.0, 0.0, half + rp])
+    for _ in range(20):
+        f0 = residual(x)
+        jac = np.stack([(residual(x + d) - f0) / 1e-7 for d in np.eye(5) * 1e-7], axis=1)
+        x = x - np.linalg.solve(jac, f0)
+    return {"fn": x[:2], "friction": x[2], "phi": x[3], "z": x[4]}
+
+
+@pytest.mark.parametrize("theta", [0.0, 20.0])
+def test_block_on_soft_points_rests_where_the_statics_put_it(theta):
+    """Level and on a 20 degree incline: the block's height (to 2 um of its 2.3 mm sink), pitch (2%) and the
+    normal force of the downhill and uphill points (1%) are the analytic statics' (rigid_block_statics)."""
+    r = on_soft_points(theta, 0.3, 0.3, 0.4)
+    s = rigid_block_statics(theta, float(r["pos"][1]), r)
+    phi = 2.0 * math.asin(float(r["rot"][0]))  # a turn about x alone
+    assert r["pos"][2] == pytest.approx(s["z"], abs=2e-6)
+    assert phi == pytest.approx(s["phi"], rel=0.02, abs=1e-6)
+    assert r["fn"][[0, 1]] == pytest.approx(s["fn"], rel=0.01)
+    assert np.allclose(r["fn"], r["fn"][[0, 1, 0, 1]], rtol=1e-4)  # the two points of a row alike
+    if theta == 0.0:  # the sink: the springs' (m g / 4 + m_p g) / k_p and the contact's (m g / 4) / k_n
+        quarter = r["mass"] * 9.81 / 4
+        assert 0.0225 - r["pos"][2] == pytest.approx((quarter + 0.001 * 9.81) / 100.0 + quarter / 20000.0, rel=1e-3)
 
 
 @pytest.mark.parametrize("theta", [20.0, 30.0])

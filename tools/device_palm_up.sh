@@ -6,11 +6,13 @@
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
 # each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms
-# (session 10), palm-up on the thesis's throws from the soft thesis-throw brain, soft hand, every shape from the
-# start, the exploration std capped at 0.1: from that brain (palm, as before), and from scratch with Table 5.1's
+# (session 11), palm-up on the thesis's throws, soft hand, the exploration std capped at 0.1, from scratch (runs/init8
+# did not survive into session 11's fresh checkout), every shape from the start with Table 5.1's
 # add-absolute actions (palm_scratch) and with signed ones (palm_signed, ProactiveConfig.signed_actions: at std
 # 0.1 the add-absolute actions' noise closes the fingers about 5 degrees a decision, and the rollouts of the
-# sphere brain runs/s9_base held no sphere where its mean action holds 73%).
+# sphere brain runs/s9_base held no sphere where its mean action holds 73%), and signed with spheres first
+# (palm_signed_curr: cube, capsule, prism join at iterations 20, 40, 60; session 9's sphere-only brain held 77%
+# of the spheres).
 #   [ARMS="name:config:init[:hand[:curriculum]] ..."] bash tools/device_palm_up.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -27,7 +29,7 @@ timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main(
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
 thesis=train/configs/proactive_palm_up.json
 signed=train/configs/proactive_palm_up_signed.json
-ARMS=${ARMS:-"palm:$thesis:runs/init8/soft_thesis.pt palm_scratch:$thesis:none palm_signed:$signed:none"}
+ARMS=${ARMS:-"palm_scratch:$thesis:none palm_signed:$signed:none palm_signed_curr:$signed:none:soft:20,40,60"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
