@@ -96,12 +96,14 @@ def test_bad_checkpoints_and_configs_are_clear_errors(trained, tmp_path):
     with pytest.raises(CheckpointError, match="not found"):
         read_checkpoint(str(tmp_path / "missing.pt"), "reactive")
     cfg = tmp_path / "cfg.json"
-    cfg.write_text('{"learning_rate": 1e-3, "hidden": 16}')
+    cfg.write_text('{"learning_rate": 1e-3, "hidden": 16, "desired_kl": 0.05}')
     c = load_overrides(default_config("reactive"), str(cfg))
     assert c.learning_rate == 1e-3 and c.hidden == 16 and c.entropy_coef == 0.001
+    assert c.rsl_rl()["algorithm"]["desired_kl"] == 0.05
     for text, learner, message in (('{"learnig_rate": 1e-3}', "reactive", "unknown setting 'learnig_rate'"),
                                    ('{"hidden": "big"}', "reactive", "hidden must be int"),
                                    ('{"schedule": "cosine"}', "proactive", "schedule must be fixed or adaptive"),
+                                   ('{"desired_kl": 0}', "proactive", "desired_kl must be > 0"),
                                    ('{"shape_sampling": "by_luck"}', "proactive",
                                     "shape_sampling must be one of uniform, by_success")):
         cfg.write_text(text)

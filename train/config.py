@@ -38,7 +38,10 @@ class PPOConfig:
     max_grad_norm: float = 1.0
     schedule: str = "fixed"
     """rsl-rl's learning rate schedule: "fixed", or "adaptive" (scaled each update to keep the policy's KL step
-    near 0.01)."""
+    near desired_kl)."""
+    desired_kl: float = 0.01
+    """The adaptive schedule's KL target (rsl-rl's desired_kl): the rate is divided by 1.5 after an update whose KL
+    exceeds twice this and multiplied by 1.5 below half of it, within [1e-5, 1e-2]. Unused by "fixed"."""
     checkpoint_every: int = 50
     """Iterations between checkpoints."""
     shape_sampling: str = "uniform"
@@ -59,7 +62,7 @@ class PPOConfig:
                           "num_mini_batches": self.num_mini_batches, "clip_param": self.clip_param,
                           "gamma": self.gamma, "lam": self.lam, "entropy_coef": self.entropy_coef,
                           "learning_rate": self.learning_rate, "max_grad_norm": self.max_grad_norm,
-                          "schedule": self.schedule},
+                          "schedule": self.schedule, "desired_kl": self.desired_kl},
             "actor": {**copy.deepcopy(mlp), "distribution_cfg": self._distribution()},
             "critic": copy.deepcopy(mlp),
         }
@@ -111,6 +114,8 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
         values[key] = value
     if values["max_noise_std"] < 0.0:
         raise ValueError(f"config file {path!r}: max_noise_std must be >= 0 (0: no cap), not {values['max_noise_std']}")
+    if values["desired_kl"] <= 0.0:
+        raise ValueError(f"config file {path!r}: desired_kl must be > 0, not {values['desired_kl']}")
     if values["schedule"] not in ("fixed", "adaptive"):
         raise ValueError(f"config file {path!r}: schedule must be fixed or adaptive (rsl-rl's learning rate "
                          f"schedules), not {values['schedule']!r}")
