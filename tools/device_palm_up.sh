@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # The palm-up soft runs in one GPU call after staging call 1 (written in session 8 as device_session8.sh; sessions 9 and 10
-# changed its arms). Carry [".devpkgs/b", "runs/init8"]: the soft brains' checkpoints
-# without their optimizer state, runs/proactive_soft_gpu and runs/s6_soft_thesis's latest.pt, 1.2 MB each, since the
-# full ones put the carry over its 64 MiB): installs, runs tests/test_cuda.py (sessions 7 and 8 changed kernels without a
+# changed its arms). Carry [".devpkgs/b"] and the checkpoints any arm of ARMS starts from (--init; a checkpoint
+# without its optimizer state is 1.2 MB, as the full ones put the carry over its 64 MiB beside .devpkgs/b):
+# installs, runs tests/test_cuda.py (sessions 7 to 10 changed kernels without a
 # GPU), issue 9's proactive long run with its energy, then the soft proactive arms of ARMS side by side for
 # MINUTES (tools/device_proactive_ab.sh: trains, evaluates each arm on 1024 new throws of its config), and
 # each arm in the whole pipeline (1024 throws, `python -m warp_hand.handover`) on its hand. The default arms
-# (session 11), palm-up on the thesis's throws, soft hand, the exploration std capped at 0.1, from scratch (runs/init8
-# did not survive into session 11's fresh checkout), every shape from the start with Table 5.1's
-# add-absolute actions (palm_scratch) and with signed ones (palm_signed, ProactiveConfig.signed_actions: at std
-# 0.1 the add-absolute actions' noise closes the fingers about 5 degrees a decision, and the rollouts of the
-# sphere brain runs/s9_base held no sphere where its mean action holds 73%), and signed with spheres first
-# (palm_signed_curr: cube, capsule, prism join at iterations 20, 40, 60; session 9's sphere-only brain held 77%
-# of the spheres).
+# (session 11), palm-up on the thesis's throws, soft hand, the exploration std capped at 0.1, signed actions
+# (ProactiveConfig.signed_actions: at std 0.1 Table 5.1's add-absolute actions' noise closes the fingers about 5
+# degrees a decision, and the rollouts of the sphere brain runs/s9_base held no sphere where its mean action holds
+# 73%), all from scratch (runs/init8 did not survive into session 11's fresh checkout): every shape from the start
+# (palm_signed), spheres first (palm_signed_curr: cube, capsule, prism join at iterations 20, 40, 60; session 9's
+# sphere-only brain held 77% of the spheres), and spheres first with gamma 0.97 instead of Table 6.1's 0.9
+# (palm_g097_curr: at 0.9 the episode's end, 24 decisions on, where r_steady pays, weighs 0.08 at its start).
 #   [ARMS="name:config:init[:hand[:curriculum]] ..."] bash tools/device_palm_up.sh MINUTES
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -27,9 +27,9 @@ timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/te
 timeout 60 python -c "import sys; from warp_hand.cli import main; sys.exit(main())" longrun --device cuda \
   --envs proactive --num-envs 4096 --json "$OUT/longrun_proactive.json" --no-progress > "$OUT/longrun_proactive.txt" 2>&1
 tail -n 3 "$OUT/longrun_proactive.txt"; pack
-thesis=train/configs/proactive_palm_up.json
 signed=train/configs/proactive_palm_up_signed.json
-ARMS=${ARMS:-"palm_scratch:$thesis:none palm_signed:$signed:none palm_signed_curr:$signed:none:soft:20,40,60"}
+g097=train/configs/proactive_palm_up_signed_gamma097.json
+ARMS=${ARMS:-"palm_signed:$signed:none palm_signed_curr:$signed:none:soft:20,40,60 palm_g097_curr:$g097:none:soft:20,40,60"}
 ARMS="$ARMS" bash tools/device_proactive_ab.sh "$minutes" > "$OUT/ab.txt" 2>&1
 tail -n 8 "$OUT/ab.txt"; pack
 # each arm and the shipped soft brain in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain)
