@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The palm-up soft runs in one GPU call after staging call 1 (written in session 8 as device_session8.sh; sessions 9 and 10
+# The palm-up soft runs in one GPU call after staging call 1 (written in session 8 as device_session8.sh; sessions 9 to 11
 # changed its arms). Carry [".devpkgs/b"] and the checkpoints any arm of ARMS starts from (--init; a checkpoint
 # without its optimizer state is 1.2 MB, as the full ones put the carry over its 64 MiB beside .devpkgs/b):
 # installs, runs tests/test_cuda.py (sessions 7 to 10 changed kernels without a
