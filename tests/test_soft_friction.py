@@ -103,8 +103,7 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     ft = np.linalg.norm(f - nrm * fn[:, None], axis=1)
     last = total % 2
     return {"pos": pos[last].numpy()[0], "vel": vel[last].numpy()[0], "tilt": tilt, "fn": fn, "ft": ft,
-            "mass": float(model.obj_mass.numpy()[0]), "rot": rot[last].numpy()[0], "points": points[last].numpy()[0],
-            "force": f, "normal": nrm}
+            "mass": float(model.obj_mass.numpy()[0]), "rot": rot[last].numpy()[0]}
 
 
 def rigid_block_statics(theta_deg: float, y: float, r: dict, half: float = 0.02) -> dict:
@@ -114,7 +113,7 @@ def rigid_block_statics(theta_deg: float, y: float, r: dict, half: float = 0.02)
     kp, kn, mp, rp, m, g = 100.0, 20000.0, 0.001, 0.0025, r["mass"], 9.81  # assets/sim.json soft and contact
     th = math.radians(theta_deg)
     grav = np.array([-g * math.sin(th), -g * math.cos(th)])  # (downhill y, z)
-    anchors = np.array([[-0.03, 0.0], [0.03, 0.0]])  # a row of two points each
+    anchors = np.array([[ANCHORS[0][1], 0.0], [ANCHORS[1][1], 0.0]])  # points 0 and 1: downhill and uphill rows
 
     def residual(x):
         n_down, n_up, friction, phi, z = x
