@@ -58,7 +58,7 @@ def test_signed_actions_open_the_add_absolute_dofs_too():
     assert np.allclose(plain.sim.control.q_target.numpy(), env.sim.control.q_target.numpy())
     q0 = env.sim.control.q_target.numpy().copy()
     for e in (plain, env):
-        e.step(-0.25 * a / 0.5)
+        e.step(torch.full((2, 17), -0.25))  # open (signed) by 15 degrees
     q, q_plain = env.sim.control.q_target.numpy(), plain.sim.control.q_target.numpy()
     closing = [act for act in spec.actions if act["add_abs"] and act["dof"] != "TMC.y"]
     flexions = [spec.link_index(act["dof"]) for act in closing]

@@ -33,6 +33,8 @@ from warp_hand.model import HandBuilder
 PRISM = 3  # assets/objects.json: 4 x 9 x 4 cm, 90 g, its 9 cm axis downhill
 ANCHORS = [(-0.015, -0.03), (-0.015, 0.03), (0.015, -0.03), (0.015, 0.03)]
 C_T = 200.0  # assets/sim.json contact.tangential_damping [N s/m]
+K_P, K_N, POINT_MASS, POINT_RADIUS = 100.0, 20000.0, 0.001, 0.0025  # assets/sim.json soft.kp, contact.stiffness,
+# soft.point_mass, soft.point_radius [N/m, N/m, kg, m]
 
 
 def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: float) -> dict:
@@ -106,11 +108,11 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
             "mass": float(model.obj_mass.numpy()[0]), "rot": rot[last].numpy()[0]}
 
 
-def rigid_block_statics(theta_deg: float, y: float, r: dict, half: float = 0.02) -> dict:
+def rigid_block_statics(theta_deg: float, y: float, mass: float, half: float = 0.02) -> dict:
     """The equilibrium of the block (centre at downhill position y, from the run: creep moves it) on the four
     points, from the model's equations alone: unknowns the normal force per downhill and per uphill point, the
     friction per point (equal: below the cap all slip alike), the pitch phi about x and the centre's height."""
-    kp, kn, mp, rp, m, g = 100.0, 20000.0, 0.001, 0.0025, r["mass"], 9.81  # assets/sim.json soft and contact
+    m, g = mass, 9.81
     th = math.radians(theta_deg)
     grav = np.array([-g * math.sin(th), -g * math.cos(th)])  # (downhill y, z)
     anchors = np.array([[ANCHORS[0][1], 0.0], [ANCHORS[1][1], 0.0]])  # points 0 and 1: downhill and uphill rows
@@ -120,13 +122,13 @@ def rigid_block_statics(theta_deg: float, y: float, r: dict, half: float = 0.02)
         normal, tangent = np.array([-math.sin(phi), math.cos(phi)]), np.array([math.cos(phi), math.sin(phi)])
         fn = np.array([n_down, n_up])
         f = fn[:, None] * normal + friction * tangent  # on the block, per point
-        points = anchors + (mp * grav - f) / kp
+        points = anchors + (POINT_MASS * grav - f) / K_P
         lever = points - np.array([y, z])
-        face = [(points[i] - np.array([y, z]) + half * normal) @ normal + rp - fn[i] / kn for i in range(2)]
+        face = [(lever[i] + half * normal) @ normal + POINT_RADIUS - fn[i] / K_N for i in range(2)]
         return np.array([2 * f[:, 0].sum() + m * grav[0], 2 * f[:, 1].sum() + m * grav[1],
                          2 * (lever[:, 0] * f[:, 1] - lever[:, 1] * f[:, 0]).sum(), *face])
 
-    x = np.array([m * g / 4, m * g / 4, 0.0, 0.0, half + rp])
+    x = np.array([m * g / 4, m * g / 4, 0.0, 0.0, half + POINT_RADIUS])
     for _ in range(20):
         f0 = residual(x)
         jac = np.stack([(residual(x + d) - f0) / 1e-7 for d in np.eye(5) * 1e-7], axis=1)
@@ -139,7 +141,7 @@ def test_block_on_soft_points_rests_where_the_statics_put_it(theta):
     """Level and on a 20 degree incline: the block's height (to 2 um of its 2.3 mm sink), pitch (2%) and the
     normal force of the downhill and uphill points (1%) are the analytic statics' (rigid_block_statics)."""
     r = on_soft_points(theta, 0.3, 0.3, 0.4)
-    s = rigid_block_statics(theta, float(r["pos"][1]), r)
+    s = rigid_block_statics(theta, float(r["pos"][1]), r["mass"])
     phi = 2.0 * math.asin(float(r["rot"][0]))  # a turn about x alone
     assert r["pos"][2] == pytest.approx(s["z"], abs=2e-6)
     assert phi == pytest.approx(s["phi"], rel=0.02, abs=1e-6)
@@ -147,7 +149,8 @@ def test_block_on_soft_points_rests_where_the_statics_put_it(theta):
     assert np.allclose(r["fn"], r["fn"][[0, 1, 0, 1]], rtol=1e-4)  # the two points of a row alike
     if theta == 0.0:  # the sink: the springs' (m g / 4 + m_p g) / k_p and the contact's (m g / 4) / k_n
         quarter = r["mass"] * 9.81 / 4
-        assert 0.0225 - r["pos"][2] == pytest.approx((quarter + 0.001 * 9.81) / 100.0 + quarter / 20000.0, rel=1e-3)
+        sink = (quarter + POINT_MASS * 9.81) / K_P + quarter / K_N
+        assert 0.02 + POINT_RADIUS - r["pos"][2] == pytest.approx(sink, rel=1e-3)
 
 
 @pytest.mark.parametrize("theta", [20.0, 30.0])
