@@ -171,3 +171,22 @@ def test_hit_centre_bonus_pays_for_hits_near_the_palm_centre():
         log = extras["log"]
         got[off] = float(reward[0]) - 0.65 * float(log["/reward/forward"]) - 0.35 * float(log["/reward/route"])
     assert abs((got[0.0] - got[0.04]) - 10.0 * 0.5) < 1e-3
+
+
+def test_hit_slow_bonus_pays_for_slow_hits():
+    """hit_slow_bonus: the hit's reward grows by bonus x max(0, 1 - v_rel / hit_slow_speed); the arm still (zero
+    actions, no gravity), a head-on hit at 1.5 and at 3 m/s: with the bonus minus without it is bonus x (1 - v / 6)
+    at each speed (the object's speed is its speed relative to the resting palm), and nothing at 7 m/s."""
+    for speed in (1.5, 3.0, 7.0):
+        rewards = []
+        for bonus in (0.0, 10.0):
+            env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_slow_bonus=bonus))
+            env.g = torch.zeros(3)
+            palm, normal = env._palm()
+            env.obj_pos[:] = palm + normal * (0.02 + speed / env.cfg.step_hz)
+            env.obj_vel[:] = -normal * speed
+            _, reward, done, _ = env.step(torch.zeros(1, 7))
+            assert bool(env.last_flags["palm_hit"][0])
+            assert abs(float(env.hit_rel_speed[0]) - speed) < 1e-4
+            rewards.append(float(reward[0]))
+        assert abs((rewards[1] - rewards[0]) - 10.0 * max(0.0, 1.0 - speed / 6.0)) < 1e-4

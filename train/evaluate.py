@@ -51,10 +51,11 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
     flag = SUCCESS[learner]
     count = np.zeros(4, dtype=int)
     wins = np.zeros(4, dtype=int)
-    angles, jitters = [], []
+    angles, speeds, jitters = [], [], []
     for steps in play_rounds(env, act, episodes, max_steps):
         ok = np.zeros(num_envs, bool)
         angle = np.full(num_envs, np.nan)
+        speed = np.full(num_envs, np.nan)
         if learner == "reactive":  # every episode starts in the start pose
             arm_q = [np.tile(np.radians(env.cfg.start_pose_deg), (num_envs, 1))]
         for live, new in steps:
@@ -62,11 +63,13 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
             ok |= hit
             if learner == "reactive":  # off head-on at the palm hit [deg] (Section 6.7), the arm's jitter
                 angle = np.where(hit, 180.0 - env.last_angle.cpu().numpy(), angle)
+                speed = np.where(hit, env.hit_rel_speed.cpu().numpy(), speed)
                 arm_q.append(np.where(live[:, None], env.q.cpu().numpy(), np.nan))
         if learner == "reactive":
             jitters.append(arm_jitter(np.array(arm_q), env.dt))
         shapes = _shapes(env, learner).cpu().numpy()  # the round's throws (no auto-reset within a round)
         angles.append(angle[ok])
+        speeds.append(speed[ok])
         count += np.bincount(shapes, minlength=4)
         wins += np.bincount(shapes[ok], minlength=4)
     per = {SHAPES[k]: {"episodes": int(count[k]), "success": float(wins[k]) / max(int(count[k]), 1)}
@@ -78,9 +81,15 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
     if learner == "reactive":
         a = np.concatenate(angles)
         res["arm_jitter_per_s"] = float(np.concatenate(jitters).mean())
-        res["hit_angle_off_head_on_deg"] = {"mean": float(a.mean()) if len(a) else None,
-                                            "median": float(np.sort(a)[(len(a) - 1) // 2]) if len(a) else None}
+        res["hit_angle_off_head_on_deg"] = _mean_median(a)
+        res["hit_rel_speed_m_s"] = _mean_median(np.concatenate(speeds))  # the object's, relative to the palm
     return res
+
+
+def _mean_median(a: np.ndarray) -> dict:
+    if not len(a):
+        return {"mean": None, "median": None}
+    return {"mean": float(a.mean()), "median": float(np.sort(a)[(len(a) - 1) // 2])}
 
 
 def main(argv=None) -> int:

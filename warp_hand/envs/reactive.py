@@ -85,6 +85,13 @@ class ReactiveConfig:
     """Ours (session 6; 0: off): a palm hit pays hit_centre_bonus x max(0, 1 - offset / 8 cm) more, offset the
     object centre's distance from the palm centre in the palm's plane at the hit. The proactive brain is trained
     on throws at the palm centre and holds fewer off it (ProactiveConfig.aim_offset)."""
+    hit_slow_bonus: float = 0.0
+    """Ours (session 12; 0: off): a palm hit pays hit_slow_bonus x max(0, 1 - v_rel / hit_slow_speed) more, v_rel
+    the object's speed relative to the palm at the hit (the palm's velocity over the step). The proactive brains
+    hold slow arrivals far better than the pipeline's 4-7 m/s ones (TRAINING.md, "Open problems"): a catcher
+    gives with the hand."""
+    hit_slow_speed: float = 6.0
+    """v_rel [m/s] at and above which hit_slow_bonus pays nothing."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -96,6 +103,7 @@ class ReactiveConfig:
         "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
         "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
+        "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE,
         "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -160,6 +168,7 @@ class ReactiveEnv(BatchedVecEnv):
         if actions.shape != (self.num_envs, 7):
             raise ValueError(f"actions must have shape ({self.num_envs}, 7), not {tuple(actions.shape)}")
         q_old = self.q.clone()
+        palm_old = self._palm()[0].clone()
         dq = actions.clamp(-1.0, 1.0) * math.radians(c.action_deg)
         self.q.copy_(torch.minimum(torch.maximum(self.q + dq, self.qmin), self.qmax))
         moved = (self.q - q_old).abs()
@@ -173,6 +182,9 @@ class ReactiveEnv(BatchedVecEnv):
         hit_value = c.palm_hit_reward + c.hit_forward_bonus * terms[:, 2]
         if c.hit_centre_bonus:
             hit_value = hit_value + c.hit_centre_bonus * (1.0 - self.hit_offset() / 0.08).clamp(min=0.0)
+        self.hit_rel_speed = (self.obj_vel - (palm - palm_old) / self.dt).norm(dim=1)
+        if c.hit_slow_bonus:
+            hit_value = hit_value + c.hit_slow_bonus * (1.0 - self.hit_rel_speed / c.hit_slow_speed).clamp(min=0.0)
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
