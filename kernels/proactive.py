@@ -177,6 +177,7 @@ def proactive_sample(
     base_rot: wp.quat,
     rot_z: float,
     rot_x: float,
+    rot_x_mid: float,
     approach: float,
     aim: float,
     gravity: wp.vec3,
@@ -194,9 +195,9 @@ def proactive_sample(
     obj_inertia_out: wp.array(dtype=wp.vec3),
 ):
     """For each done env: a new shape from the allowed list, the hand turned about its z axis by
-    U(-rot_z, rot_z) and its x axis by U(-rot_x, rot_x) from the catching pose base_rot (identity: fingers
-    up, palm facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal (approach 0)
-    or on a direction drawn uniformly from the cone of half-angle `approach` [rad] about it, thrown at
+    U(-rot_z, rot_z) and its x axis by rot_x_mid + U(-rot_x, rot_x) from the catching pose base_rot (identity:
+    fingers up, palm facing +z), the object dist_lo..dist_hi from the palm centre, on the unrotated palm normal
+    (approach 0) or on a direction drawn uniformly from the cone of half-angle `approach` [rad] about it, thrown at
     speed_lo..speed_hi m/s on the ballistic path that reaches the palm centre, or with aim > 0 a point drawn
     uniformly from the disc of radius aim [m] about it in the palm's plane."""
     e = wp.tid()
@@ -211,7 +212,7 @@ def proactive_sample(
     obj_mass_out[e] = shape_mass[s]
     obj_inertia_out[e] = shape_inertia[s]
     az = (2.0 * wp.randf(state) - 1.0) * rot_z
-    ax = (2.0 * wp.randf(state) - 1.0) * rot_x
+    ax = rot_x_mid + (2.0 * wp.randf(state) - 1.0) * rot_x
     q = base_rot * wp.quat_from_axis_angle(wp.vec3(0.0, 0.0, 1.0), az) * wp.quat_from_axis_angle(
         wp.vec3(1.0, 0.0, 0.0), ax)
     palm = base_pos + palm_centre  # the palm centre stays put: the hand turns about it

@@ -259,6 +259,18 @@ def test_palm_up_pose_turns_the_hand_and_the_throw_together():
         assert np.allclose(centre, palm, atol=1e-5)
 
 
+def test_rot_x_mid_centres_the_tilt_of_the_fingers():
+    """rot_x_mid_deg: the turn about the hand's x axis is centred on it. Palm up with no z turn, the fingers'
+    world-up component is sin(turn) (the fingers point along world -z in the flat palm-up pose and the turn is
+    about the palm's x axis), so with mid -30 and a 10 degree spread it lies within sin(-40)..sin(-20)."""
+    from warp_hand.rotations import quat_to_matrix
+
+    env = make(n=128, hand="skeleton", pose="palm_up", rot_z_deg=0.0, rot_x_deg=10.0, rot_x_mid_deg=-30.0)
+    up = np.stack([quat_to_matrix(q) for q in env._wrist_rot.numpy()])[:, 1, 1]
+    assert up.min() >= np.sin(np.radians(-40.0)) - 1e-5 and up.max() <= np.sin(np.radians(-20.0)) + 1e-5
+    assert up.max() - up.min() > 0.25  # spread over the range, not one value
+
+
 def test_aim_offset_spreads_the_arrivals_over_a_disc_in_the_palm_plane():
     """aim_offset > 0: each ballistic path passes through a point of the palm's plane (the hand frame's x-y plane
     through the palm centre) at most aim_offset from the centre, filling the disc (uniform by area: the median

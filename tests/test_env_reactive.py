@@ -190,3 +190,41 @@ def test_hit_slow_bonus_pays_for_slow_hits():
             assert abs(float(env.hit_rel_speed[0]) - speed) < 1e-4
             rewards.append(float(reward[0]))
         assert abs((rewards[1] - rewards[0]) - 10.0 * max(0.0, 1.0 - speed / 6.0)) < 1e-4
+
+
+def test_hit_fingers_down_bonus_pays_for_fingertips_below_the_wrist():
+    """hit_fingers_down_bonus: a head-on hit (r_forward 1) pays bonus x clamp((0.3 - fingers_up) / 0.3, 0, 1) more.
+    In the start pose (upper arm down, forearm forward, wrist straight) the fingers point along the forearm,
+    level: fingers_up 0 and the whole bonus; the elbow bent further (forearm raised) lifts the fingertips and pays
+    nothing, bent less (forearm lowered) drops them below the wrist and pays the whole bonus too."""
+    def hit_reward(bonus, elbow_deg):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_fingers_down_bonus=bonus))
+        env.g = torch.zeros(3)
+        env.q[0, 3] = math.radians(elbow_deg)
+        palm, normal = env._palm()
+        up = float(env.fingers_up()[0])  # zero actions: the arm stays; the step's end resets the env
+        env.obj_pos[:] = palm + normal * (0.02 + 1.0 / env.cfg.step_hz)
+        env.obj_vel[:] = -normal
+        _, reward, _, _ = env.step(torch.zeros(1, 7))
+        assert bool(env.last_flags["palm_hit"][0])
+        return float(reward[0]), up
+
+    start = ReactiveConfig().start_pose_deg[3]
+    ups = {}
+    for elbow in (start, start - 40.0, start + 40.0):
+        (plain, up), (paid, _) = hit_reward(0.0, elbow), hit_reward(10.0, elbow)
+        ups[elbow] = up
+        assert abs((paid - plain) - 10.0 * min(max((0.3 - up) / 0.3, 0.0), 1.0)) < 1e-2  # r_forward 0.9994
+    assert abs(ups[start]) < 1e-3
+    assert ups[start - 40.0] > 0.5 and ups[start + 40.0] < -0.3
+    side_on = []  # the object flying along the palm's plane (r_forward (e^1.5 - 1) / (e^3 - 1)) gets a sixth
+    for bonus in (0.0, 10.0):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_fingers_down_bonus=bonus))
+        env.g = torch.zeros(3)
+        palm, normal = env._palm()
+        along = torch.nn.functional.normalize(torch.linalg.cross(normal, torch.tensor([[0.0, 1.0, 0.0]])), dim=1)
+        env.obj_pos[:] = palm + along * 0.02
+        env.obj_vel[:] = -along
+        side_on.append(float(env.step(torch.zeros(1, 7))[1][0]))
+        assert bool(env.last_flags["palm_hit"][0])
+    assert abs((side_on[1] - side_on[0]) - 10.0 * (math.exp(1.5) - 1) / (math.exp(3) - 1)) < 0.05

@@ -9,11 +9,12 @@ device_install() {
   python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$1" 2>&1
 }
 # `pipeline_handover NAME [HAND]`: the proactive brain NAME ("shipped": the shipped soft one, or the run /tmp/runs/NAME)
-# on hand HAND (default soft) in the whole pipeline (shipped reactive brain, 24 cm heuristic meta brain, 1024 throws,
-# `python -m warp_hand.handover`) into $OUT/handover_NAME.json
+# on hand HAND (default soft) in the whole pipeline (the reactive brain $REACTIVE.pt/.json, default the shipped one;
+# 24 cm heuristic meta brain, 1024 throws, `python -m warp_hand.handover`) into $OUT/handover_NAME.json
 pipeline_handover() {
   local name=$1 hand=${2:-soft} pol=/tmp/pol_$1 src
-  mkdir -p $pol; cp assets/policies/reactive.* $pol/
+  mkdir -p $pol; cp ${REACTIVE:-assets/policies/reactive}.pt $pol/reactive.pt
+  cp ${REACTIVE:-assets/policies/reactive}.json $pol/reactive.json
   if [ $name = shipped ]; then src=assets/policies/proactive_soft; else src=/tmp/runs/$name/policy; fi
   cp $src.pt $pol/proactive_$hand.pt; cp $src.json $pol/proactive_$hand.json
   timeout 60 python -m warp_hand.handover --throws 1024 --hand $hand --device cuda --policies $pol \

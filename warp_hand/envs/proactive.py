@@ -65,6 +65,10 @@ class ProactiveConfig:
     which would settle it, is not in the text we have."""
     rot_z_deg: float = 20.0
     rot_x_deg: float = 40.0
+    rot_x_mid_deg: float = 0.0
+    """0 (ours since session 1): the turn about the hand's x axis is U(-rot_x_deg, rot_x_deg); else it is centred
+    on this angle. In the palm-up pose a negative angle lowers the fingertips below the wrist (fingers_up =
+    sin(angle) for a turn about x alone; session 13: held rates depend on that tilt, TRAINING.md)."""
     approach_deg: float = 0.0
     """0: the object flies along the palm normal (the thesis: "facing the palm"); > 0: from a direction drawn
     uniformly from the cone of this half-angle about the normal (our addition, to train for the directions
@@ -108,6 +112,7 @@ class ProactiveConfig:
         "hand": HANDS, "pose": POSES, "decision_hz": Limit(0.0, 1000.0, lo_open=True), "episode_s": POSITIVE,
         "distance": RANGE,
         "speed": Limit(0.0, ordered=True), "rot_z_deg": Limit(0.0, 180.0), "rot_x_deg": Limit(0.0, 180.0),
+        "rot_x_mid_deg": Limit(-90.0, 90.0),
         "approach_deg": Limit(0.0, 90.0), "aim_offset": Limit(0.0, 0.2), "action_strength_deg": POSITIVE,
         "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -285,7 +290,8 @@ class ProactiveEnv(BatchedVecEnv):
                           self._shape_mass, self._shape_inertia, wp.vec3(*c.base_pos), wp.vec3(*PALM_CENTRE),
                           c.distance[0], c.distance[1], c.speed[0], c.speed[1], wp.quat(*POSE_ROT[c.pose]),
                           math.radians(c.rot_z_deg),
-                          math.radians(c.rot_x_deg), math.radians(c.approach_deg), c.aim_offset, m.gravity],
+                          math.radians(c.rot_x_deg), math.radians(c.rot_x_mid_deg), math.radians(c.approach_deg),
+                          c.aim_offset, m.gravity],
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)

@@ -92,6 +92,13 @@ class ReactiveConfig:
     gives with the hand."""
     hit_slow_speed: float = 6.0
     """v_rel [m/s] at and above which hit_slow_bonus pays nothing."""
+    hit_fingers_down_bonus: float = 0.0
+    """Ours (session 13; 0: off): a palm hit pays hit_fingers_down_bonus x r_forward x clamp((0.3 - fingers_up) /
+    0.3, 0, 1) more, fingers_up the world-up component of the fingers' direction at the hit (1: fingertips
+    straight up): all of it for level or lowered fingertips met head-on. With the fingertips up gravity pulls a
+    caught object over the open heel of the hand: the best palm-up proactive brain holds 69% of the thesis's
+    throws with fingers_up below -0.4 and 27% above 0.4, and the pipeline hands it fingers_up 0.45 in the median
+    (TRAINING.md). Without the r_forward factor the arm turned the palm away from the object to lower them."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -103,7 +110,7 @@ class ReactiveConfig:
         "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
         "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
-        "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE,
+        "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
         "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -185,6 +192,9 @@ class ReactiveEnv(BatchedVecEnv):
         self.hit_rel_speed = (self.obj_vel - (palm - palm_old) / self.dt).norm(dim=1)
         if c.hit_slow_bonus:
             hit_value = hit_value + c.hit_slow_bonus * (1.0 - self.hit_rel_speed / c.hit_slow_speed).clamp(min=0.0)
+        if c.hit_fingers_down_bonus:
+            level = ((0.3 - self.fingers_up()) / 0.3).clamp(0.0, 1.0)
+            hit_value = hit_value + c.hit_fingers_down_bonus * terms[:, 2] * level
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
@@ -267,6 +277,11 @@ class ReactiveEnv(BatchedVecEnv):
     def _obj_in_palm(self) -> torch.Tensor:
         """The object centre in the palm frame (env, 3) [m]: relative to the palm centre, z along the normal."""
         return ((self.obj_pos - self._wrist_pos)[:, None] @ self._wrist_R)[:, 0] - self.palm_centre
+
+    def fingers_up(self) -> torch.Tensor:
+        """The world-up component of the fingers' direction (the wrist frame's +y) at the current pose (env,)."""
+        self._palm()
+        return self._wrist_R[:, 1, 1]
 
     def hit_offset(self) -> torch.Tensor:
         """The object centre's distance [m] from the palm centre in the palm's plane (env,), at the current pose."""
