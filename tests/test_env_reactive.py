@@ -228,3 +228,22 @@ def test_hit_fingers_down_bonus_pays_for_fingertips_below_the_wrist():
         side_on.append(float(env.step(torch.zeros(1, 7))[1][0]))
         assert bool(env.last_flags["palm_hit"][0])
     assert abs((side_on[1] - side_on[0]) - 10.0 * (math.exp(1.5) - 1) / (math.exp(3) - 1)) < 0.05
+
+
+def test_hit_aim_bonus_pays_for_a_path_through_the_palm_centre():
+    """hit_aim_bonus: a hit pays bonus x r_forward x max(0, 1 - offset / 5 cm) more, offset where the object's path
+    crosses the palm's plane. Head-on (r_forward 0.9994) at the centre: the whole bonus; head-on 3 cm off it
+    (along the palm's x axis): 0.4 of it; 6 cm off: nothing."""
+    def hit_reward(bonus, off):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_aim_bonus=bonus))
+        env.g = torch.zeros(3)
+        palm, normal = env._palm()
+        across = env._wrist_R[:, :, 0]
+        env.obj_pos[:] = palm + across * off + normal * (0.02 + 1.0 / env.cfg.step_hz)
+        env.obj_vel[:] = -normal
+        _, reward, _, _ = env.step(torch.zeros(1, 7))
+        assert bool(env.last_flags["palm_hit"][0])
+        return float(reward[0])
+
+    for off, share in ((0.0, 1.0), (0.03, 0.4), (0.06, 0.0)):
+        assert abs((hit_reward(10.0, off) - hit_reward(0.0, off)) - 10.0 * share) < 1e-2

@@ -48,10 +48,23 @@ def test_handover_state_of_a_known_throw():
     approach = np.degrees(np.arccos(np.dot(-vel, normal) / np.linalg.norm(vel)))
     assert abs(m["approach_deg"][0] - approach) < 0.5
     assert m["in_front"][0] == (np.dot(rel, normal) > 0)
+    lrel, lvel = R.T @ rel, R.T @ vel  # palm frame: this path does not come back to the palm's plane
+    assert lrel[2] * lvel[2] > 0 and np.isnan(m["aim_offset_m"][0])
     assert abs(m["palm_up"][0] - normal[1]) < 1e-4 and abs(m["fingers_up"][0] - R[1, 1]) < 1e-4  # a still arm
     assert not m["held"][0]  # still fingers, the object flies past
     s = summarize(m)
     assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5
+
+
+def test_path_offset_worked_by_hand():
+    """Palm frame, z along the normal: straight in 3 cm off centre; from 10 cm at 1 m/s in with 0.5 m/s along x
+    (0.1 s to the plane, 5 cm along x); moving away from the plane, or behind it moving further: NaN."""
+    from warp_hand.envs.reactive import path_offset
+
+    local = torch.tensor([[0.03, 0.0, 0.1], [0.0, 0.0, 0.1], [0.0, 0.0, 0.1], [0.0, 0.0, -0.1]])
+    vel = torch.tensor([[0.0, 0.0, -1.0], [0.5, 0.0, -1.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]])
+    off = path_offset(local, vel).numpy()
+    assert np.allclose(off[:2], [0.03, 0.05], atol=1e-6) and np.isnan(off[2:]).all()
 
 
 def test_envs_whose_proactive_brain_never_starts_are_left_out():

@@ -8,7 +8,8 @@ The controller needs the environment's signed actions (`"signed_actions": true` 
 action moves its DOF's target by a x 60 degrees. At the first decision it sets the targets of --cup (degrees from
 the start pose; one decision moves at most 60); once an inside sensor has touched (or from decision
 --close-after, if given) it moves the targets of --close by DEG / K a decision for K decisions. Every DOF named
-must be one of Table 5.1's 17 action DOFs. Prints the held rate overall and per shape (deterministic).
+must be one of Table 5.1's 17 action DOFs. Prints the held rate overall, per shape and by the fingers' tilt at
+the start (the world-up component of their direction; deterministic).
 """
 from __future__ import annotations
 
@@ -54,6 +55,8 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
     from warp_hand.train.evaluate import SHAPES
     from warp_hand.train.run import make_env
 
+    from warp_hand.rotations import quat_to_matrix
+
     cfg = load_overrides(default_config("proactive"), config)
     if not cfg.env.get("signed_actions", False):
         raise SystemExit("the scripted controller needs signed actions: give a config with \"signed_actions\": true")
@@ -65,6 +68,7 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
     env.auto_reset = False
     env.reset()
     n = envs
+    fingers_up = np.stack([quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()])[:, 1, 1]
     touched_at = np.full(n, -1)
     ended = np.zeros(n, bool)
     held = np.zeros(n, bool)
@@ -86,7 +90,22 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
         ended |= done
     shapes = wp.to_torch(env.model.obj_shape).cpu().numpy()
     return {"held": float(held.mean()), "never_touched": float((touched_at < 0).mean()),
-            **{SHAPES[k]: float(held[shapes == k].mean()) for k in range(4) if (shapes == k).any()}}
+            **{SHAPES[k]: float(held[shapes == k].mean()) for k in range(4) if (shapes == k).any()},
+            "by_fingers_up": by_fingers_up(fingers_up, held)}
+
+
+FINGER_BINS = ((-1.0, -0.4), (-0.4, -0.15), (-0.15, 0.15), (0.15, 0.4), (0.4, 1.01))
+"""Bins of the world-up component of the fingers' direction at the start (1: fingertips straight up)."""
+
+
+def by_fingers_up(up: np.ndarray, held: np.ndarray) -> dict:
+    """Held share and episode count per FINGER_BINS bin."""
+    out = {}
+    for lo, hi in FINGER_BINS:
+        sel = (up >= lo) & (up < hi)
+        if sel.any():
+            out[f"{lo:+.2f}..{min(hi, 1.0):+.2f}"] = {"episodes": int(sel.sum()), "held": float(held[sel].mean())}
+    return out
 
 
 def main(argv=None) -> int:

@@ -9,7 +9,8 @@ For the lost ones (and the never-touched ones that left), the side where the obj
 (back out of the hand, "bounced"), towards the fingertips, towards the wrist, or sideways (thumb / little
 finger), from the palm-frame exit point
 (the wrist frame: +y from the wrist to the fingers, +z the palm normal, x across the palm). Also the fates
-by how far the palm faces up (the world-up component of the palm normal; the env turns the hand about x), and by
+by how far the palm faces up (the world-up component of the palm normal; the env turns the hand about x), by how
+far the fingers point up (that of their direction), and by
 the direction of the throw's velocity along the palm at the start (towards the fingertips, the wrist, sideways,
 or head-on: less than 17 degrees off the palm normal).
 """
@@ -21,6 +22,7 @@ import json
 import numpy as np
 import torch
 import warp as wp
+from scripted_grasp import by_fingers_up  # tools/ (the script's folder is on the path)
 
 from warp_hand.asset_files import HAND_KINDS
 
@@ -68,6 +70,7 @@ def main(argv=None) -> int:
     side = np.array([""] * n, dtype=object)
     lost_at = np.full(n, -1)
     up = np.array([quat_to_matrix(q)[1, 2] for q in env.sim.state.wrist_rot.numpy()])  # palm normal's world up
+    fingers_up = np.array([quat_to_matrix(q)[1, 1] for q in env.sim.state.wrist_rot.numpy()])
     v0 = np.stack([quat_to_matrix(q).T @ v for q, v in zip(env.sim.state.wrist_rot.numpy(),
                                                            env.sim.state.obj_vel.numpy())])
     along = np.where(np.abs(v0[:, 1]) >= np.abs(v0[:, 0]), np.where(v0[:, 1] > 0, "towards the fingertips",
@@ -118,6 +121,7 @@ def main(argv=None) -> int:
             res["by_palm_normal_up"][f"{lo:+.1f}..{hi:+.1f}"] = {
                 "episodes": int(sel.sum()), "held": float((fate[sel] == "held").mean()),
                 "lost": float((fate[sel] == "lost").mean())}
+    res["by_fingers_up"] = by_fingers_up(fingers_up, fate == "held")  # the fingers' world up at the start
     res["by_arrival_direction"] = {}  # the throw's velocity along the palm, in the wrist frame, at the start
     for d in sorted(set(along)):
         sel = along == d

@@ -10,6 +10,9 @@ proactive brain started, as its first decision saw it (the end of the tick befor
   (minus the palm normal): 0 head-on, 90 along the palm plane, > 90 from behind the hand;
 - palm_up: the world-up component of the palm normal (1 palm up, 0 vertical, -1 palm down); fingers_up: that
   of the fingers' direction (1 fingers up: gravity pulls along the palm towards the wrist);
+- aim_offset_m: where the object's straight path relative to the palm (its velocity minus the palm's) crosses the
+  palm's plane, that point's distance from the palm centre (NaN where it moves away from the plane); the
+  proactive environment's aim_offset draws it;
 - in_front: the object is on the palm side of the hand (palm-frame z > 0);
 - held: the env's held_at_end at the end of the proactive phase.
 
@@ -25,10 +28,11 @@ import numpy as np
 import torch
 
 from .asset_files import HAND_KINDS
+from .envs.reactive import path_offset
 from .envs.timing import TimingEnv
 
-FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "in_front", "held")
-MEASURED = FIELDS[:5]  # the real-valued fields, summarized by percentiles
+FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m", "in_front", "held")
+MEASURED = FIELDS[:6]  # the real-valued fields, summarized by percentiles
 
 
 def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
@@ -63,6 +67,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["approach_deg"][new] = torch.rad2deg(torch.acos(into.clamp(-1, 1))).cpu().numpy()[new]
             out["palm_up"][new] = re._wrist_R[:, 1, 2].cpu().numpy()[new]  # world y of the hand's z axis
             out["fingers_up"][new] = re._wrist_R[:, 1, 1].cpu().numpy()[new]
+            out["aim_offset_m"][new] = path_offset(local, vlocal).cpu().numpy()[new]
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
         started |= env.pro_on
         finished = done.bool() & ~ended
@@ -79,8 +84,9 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
     ok = ~np.isnan(m["dist_m"])
     s = {"envs": int(len(ok)), "proactive_started": int(ok.sum()), "held": float(m["held"].mean())}
     for k in MEASURED:
-        if ok.any():
-            s[k] = [round(float(v), 3) for v in np.percentile(m[k][ok], [10, 25, 50, 75, 90])]
+        v = m[k][ok & ~np.isnan(m[k])]
+        if len(v):
+            s[k] = [round(float(x), 3) for x in np.percentile(v, [10, 25, 50, 75, 90])]
     if ok.any():
         s["in_front"] = float(m["in_front"][ok].mean())
         s["within_45_deg"] = float((m["approach_deg"][ok] < 45).mean())

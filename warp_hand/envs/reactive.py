@@ -48,6 +48,14 @@ TERMS = ("disp", "route", "forward", "palm_hit", "pos")
 ROUTE_POINTS = 5
 
 
+def path_offset(local: torch.Tensor, vlocal: torch.Tensor) -> torch.Tensor:
+    """(env,) distance from the palm centre at which the straight path from palm-frame position `local` along
+    palm-frame velocity `vlocal` crosses the palm's plane (z = 0); NaN where the path does not reach the plane."""
+    t = -local[:, 2] / vlocal[:, 2]
+    cross = local[:, :2] + vlocal[:, :2] * t[:, None]
+    return torch.where((vlocal[:, 2] < 0) & (t >= 0), cross.norm(dim=1), torch.full_like(t, float("nan")))
+
+
 @dataclass
 class ReactiveConfig:
     """Settings of the reactive environment (defaults from Sections 5.2 and 6.1)."""
@@ -99,6 +107,12 @@ class ReactiveConfig:
     caught object over the open heel of the hand: the best palm-up proactive brain holds 69% of the thesis's
     throws with fingers_up below -0.4 and 27% above 0.4, and the pipeline hands it fingers_up 0.45 in the median
     (TRAINING.md). Without the r_forward factor the arm turned the palm away from the object to lower them."""
+    hit_aim_bonus: float = 0.0
+    """Ours (session 13; 0: off): a palm hit pays hit_aim_bonus x r_forward x max(0, 1 - offset / 5 cm) more,
+    offset where the object's straight path relative to the palm crosses the palm's plane, from the palm centre
+    (where it will land, not where it is at the hit: hit_centre_bonus; none where the path does not reach the
+    plane). A scripted grasp holds 17.6% of head-on arrivals at the palm centre and 5.5% over a 3 cm disc
+    (TRAINING.md)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -111,6 +125,7 @@ class ReactiveConfig:
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
         "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
         "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
+        "hit_aim_bonus": NON_NEGATIVE,
         "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -189,12 +204,17 @@ class ReactiveEnv(BatchedVecEnv):
         hit_value = c.palm_hit_reward + c.hit_forward_bonus * terms[:, 2]
         if c.hit_centre_bonus:
             hit_value = hit_value + c.hit_centre_bonus * (1.0 - self.hit_offset() / 0.08).clamp(min=0.0)
-        self.hit_rel_speed = (self.obj_vel - (palm - palm_old) / self.dt).norm(dim=1)
+        v_rel = self.obj_vel - (palm - palm_old) / self.dt
+        self.hit_rel_speed = v_rel.norm(dim=1)
         if c.hit_slow_bonus:
             hit_value = hit_value + c.hit_slow_bonus * (1.0 - self.hit_rel_speed / c.hit_slow_speed).clamp(min=0.0)
         if c.hit_fingers_down_bonus:
             level = ((0.3 - self.fingers_up()) / 0.3).clamp(0.0, 1.0)
             hit_value = hit_value + c.hit_fingers_down_bonus * terms[:, 2] * level
+        if c.hit_aim_bonus:
+            off = path_offset(self._obj_in_palm(), (v_rel[:, None] @ self._wrist_R)[:, 0])
+            aim = (1.0 - off / 0.05).clamp(min=0.0).nan_to_num(0.0)
+            hit_value = hit_value + c.hit_aim_bonus * terms[:, 2] * aim
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
