@@ -9,7 +9,8 @@ action moves its DOF's target by a x 60 degrees. At the first decision it sets t
 the start pose; one decision moves at most 60); once an inside sensor has touched (or from decision
 --close-after, if given) it moves the targets of --close by DEG / K a decision for K decisions. Every DOF named
 must be one of Table 5.1's 17 action DOFs. Prints the held rate overall, per shape and by the fingers' tilt at
-the start (the world-up component of their direction; deterministic).
+the start (the world-up component of their direction) and by the throw's direction along the palm
+(deterministic).
 """
 from __future__ import annotations
 
@@ -68,7 +69,9 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
     env.auto_reset = False
     env.reset()
     n = envs
-    fingers_up = np.stack([quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()])[:, 1, 1]
+    rots = np.stack([quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()])
+    fingers_up = rots[:, 1, 1]
+    along = arrival_direction(np.einsum("eji,ej->ei", rots, env.sim.state.obj_vel.numpy()))  # wrist frame
     touched_at = np.full(n, -1)
     ended = np.zeros(n, bool)
     held = np.zeros(n, bool)
@@ -91,11 +94,22 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
     shapes = wp.to_torch(env.model.obj_shape).cpu().numpy()
     return {"held": float(held.mean()), "never_touched": float((touched_at < 0).mean()),
             **{SHAPES[k]: float(held[shapes == k].mean()) for k in range(4) if (shapes == k).any()},
-            "by_fingers_up": by_fingers_up(fingers_up, held)}
+            "by_fingers_up": by_fingers_up(fingers_up, held),
+            "by_arrival_direction": {d: {"episodes": int((along == d).sum()), "held": float(held[along == d].mean())}
+                                     for d in sorted(set(along))}}
 
 
 FINGER_BINS = ((-1.0, -0.4), (-0.4, -0.15), (-0.15, 0.15), (0.15, 0.4), (0.4, 1.01))
 """Bins of the world-up component of the fingers' direction at the start (1: fingertips straight up)."""
+
+
+def arrival_direction(v: np.ndarray) -> np.ndarray:
+    """The throw's velocity along the palm (v (env, 3) in the wrist frame: +y to the fingertips, +z the palm
+    normal): towards the fingertips, the wrist or sideways by its larger component, or head-on when that part is
+    under 0.3 of the speed (17 degrees)."""
+    along = np.where(np.abs(v[:, 1]) >= np.abs(v[:, 0]), np.where(v[:, 1] > 0, "towards the fingertips",
+                                                                  "towards the wrist"), "sideways")
+    return np.where(np.hypot(v[:, 0], v[:, 1]) < 0.3 * np.linalg.norm(v, axis=1), "head-on (< 17 deg)", along)
 
 
 def by_fingers_up(up: np.ndarray, held: np.ndarray) -> dict:

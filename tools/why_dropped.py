@@ -22,7 +22,7 @@ import json
 import numpy as np
 import torch
 import warp as wp
-from scripted_grasp import by_fingers_up  # tools/ (the script's folder is on the path)
+from scripted_grasp import arrival_direction, by_fingers_up  # tools/ (the script's folder is on the path)
 
 from warp_hand.asset_files import HAND_KINDS
 
@@ -73,9 +73,7 @@ def main(argv=None) -> int:
     fingers_up = np.array([quat_to_matrix(q)[1, 1] for q in env.sim.state.wrist_rot.numpy()])
     v0 = np.stack([quat_to_matrix(q).T @ v for q, v in zip(env.sim.state.wrist_rot.numpy(),
                                                            env.sim.state.obj_vel.numpy())])
-    along = np.where(np.abs(v0[:, 1]) >= np.abs(v0[:, 0]), np.where(v0[:, 1] > 0, "towards the fingertips",
-                                                                    "towards the wrist"), "sideways")
-    along = np.where(np.hypot(v0[:, 0], v0[:, 1]) < 0.3 * np.linalg.norm(v0, axis=1), "head-on (< 17 deg)", along)
+    along = arrival_direction(v0)
     step = 0
     while not ended.all():
         with torch.inference_mode():
