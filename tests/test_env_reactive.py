@@ -247,3 +247,25 @@ def test_hit_aim_bonus_pays_for_a_path_through_the_palm_centre():
 
     for off, share in ((0.0, 1.0), (0.03, 0.4), (0.06, 0.0)):
         assert abs((hit_reward(10.0, off) - hit_reward(0.0, off)) - 10.0 * share) < 1e-2
+
+
+def test_hit_tips_bonus_pays_for_an_object_sliding_towards_the_fingertips():
+    """hit_tips_bonus: a hit pays bonus x r_forward x clamp((u + 0.3) / 0.6, 0, 1) more, u the share of the
+    relative velocity along the fingers. Head-on (u 0): half of bonus x r_forward (r_forward 0.9994); 30 degrees off
+    head-on towards the fingertips (u 0.5): all of bonus x r_forward(150 deg) = (e^2.5 - 1) / (e^3 - 1); the same
+    towards the wrist (u -0.5): nothing."""
+    def hit_reward(bonus, along):
+        env = ReactiveEnv(1, "cpu", ReactiveConfig(seed=4, hit_tips_bonus=bonus))
+        env.g = torch.zeros(3)
+        palm, normal = env._palm()
+        v = -normal * math.cos(math.radians(30.0)) * abs(along) + env._wrist_R[:, :, 1] * 0.5 * along
+        v = v if along else -normal
+        env.obj_pos[:] = palm + normal * 0.03 - v / env.cfg.step_hz
+        env.obj_vel[:] = v
+        _, reward, _, _ = env.step(torch.zeros(1, 7))
+        assert bool(env.last_flags["palm_hit"][0])
+        return float(reward[0])
+
+    r150 = (math.exp(2.5) - 1) / (math.exp(3) - 1)
+    for along, want in ((0, 0.5), (1, r150), (-1, 0.0)):
+        assert abs((hit_reward(10.0, along) - hit_reward(0.0, along)) - 10.0 * want) < 2e-2

@@ -50,10 +50,15 @@ def test_handover_state_of_a_known_throw():
     assert m["in_front"][0] == (np.dot(rel, normal) > 0)
     lrel, lvel = R.T @ rel, R.T @ vel  # palm frame: this path does not come back to the palm's plane
     assert lrel[2] * lvel[2] > 0 and np.isnan(m["aim_offset_m"][0])
+    tang = np.hypot(lvel[0], lvel[1])  # the velocity's part along the palm, by hand
+    want = ("head-on (< 17 deg)" if tang < 0.3 * np.linalg.norm(lvel) else "sideways" if abs(lvel[0]) > abs(lvel[1])
+            else "towards the fingertips" if lvel[1] > 0 else "towards the wrist")
+    assert m["along_palm"][0] == want
     assert abs(m["palm_up"][0] - normal[1]) < 1e-4 and abs(m["fingers_up"][0] - R[1, 1]) < 1e-4  # a still arm
     assert not m["held"][0]  # still fingers, the object flies past
     s = summarize(m)
     assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5
+    assert s["along_palm"] == {want: 1.0}
 
 
 def test_path_offset_worked_by_hand():

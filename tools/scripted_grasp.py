@@ -56,6 +56,7 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
     from warp_hand.train.evaluate import SHAPES
     from warp_hand.train.run import make_env
 
+    from warp_hand.handover import arrival_direction
     from warp_hand.rotations import quat_to_matrix
 
     cfg = load_overrides(default_config("proactive"), config)
@@ -101,15 +102,6 @@ def run(hand: str, envs: int, config: str | None, seed: int, cup: dict, close: d
 
 FINGER_BINS = ((-1.0, -0.4), (-0.4, -0.15), (-0.15, 0.15), (0.15, 0.4), (0.4, 1.01))
 """Bins of the world-up component of the fingers' direction at the start (1: fingertips straight up)."""
-
-
-def arrival_direction(v: np.ndarray) -> np.ndarray:
-    """The throw's velocity along the palm (v (env, 3) in the wrist frame: +y to the fingertips, +z the palm
-    normal): towards the fingertips, the wrist or sideways by its larger component, or head-on when that part is
-    under 0.3 of the speed (17 degrees)."""
-    along = np.where(np.abs(v[:, 1]) >= np.abs(v[:, 0]), np.where(v[:, 1] > 0, "towards the fingertips",
-                                                                  "towards the wrist"), "sideways")
-    return np.where(np.hypot(v[:, 0], v[:, 1]) < 0.3 * np.linalg.norm(v, axis=1), "head-on (< 17 deg)", along)
 
 
 def by_fingers_up(up: np.ndarray, held: np.ndarray) -> dict:

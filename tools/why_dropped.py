@@ -22,9 +22,10 @@ import json
 import numpy as np
 import torch
 import warp as wp
-from scripted_grasp import arrival_direction, by_fingers_up  # tools/ (the script's folder is on the path)
+from scripted_grasp import by_fingers_up  # tools/ (the script's folder is on the path)
 
 from warp_hand.asset_files import HAND_KINDS
+from warp_hand.handover import arrival_direction
 
 wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines on stdout
 

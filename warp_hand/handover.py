@@ -14,6 +14,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
   palm's plane, that point's distance from the palm centre (NaN where it moves away from the plane); the
   proactive environment's aim_offset draws it;
 - in_front: the object is on the palm side of the hand (palm-frame z > 0);
+- along_palm: the direction of its relative velocity along the palm (arrival_direction: head-on, towards the
+  fingertips, the wrist, or sideways), summarized as shares;
 - held: the env's held_at_end at the end of the proactive phase.
 
     warp-hand handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic] [--device D]
@@ -31,8 +33,18 @@ from .asset_files import HAND_KINDS
 from .envs.reactive import path_offset
 from .envs.timing import TimingEnv
 
-FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m", "in_front", "held")
+FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m", "in_front", "along_palm",
+          "held")
 MEASURED = FIELDS[:6]  # the real-valued fields, summarized by percentiles
+
+
+def arrival_direction(v: np.ndarray) -> np.ndarray:
+    """The throw's velocity along the palm (v (env, 3) in the wrist frame: +y to the fingertips, +z the palm
+    normal): towards the fingertips, the wrist or sideways by its larger component, or head-on when that part is
+    under 0.3 of the speed (17 degrees)."""
+    along = np.where(np.abs(v[:, 1]) >= np.abs(v[:, 0]), np.where(v[:, 1] > 0, "towards the fingertips",
+                                                                  "towards the wrist"), "sideways")
+    return np.where(np.hypot(v[:, 0], v[:, 1]) < 0.3 * np.linalg.norm(v, axis=1), "head-on (< 17 deg)", along)
 
 
 def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
@@ -42,6 +54,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     env.auto_reset = False
     out = {k: np.full(n, np.nan) for k in MEASURED}
     out["in_front"] = np.zeros(n, bool)
+    out["along_palm"] = np.full(n, "", dtype=object)
     out["held"] = np.zeros(n, bool)
     started = torch.zeros(n, dtype=torch.bool, device=env.device)
     ended = torch.zeros(n, dtype=torch.bool, device=env.device)
@@ -69,6 +82,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["fingers_up"][new] = re._wrist_R[:, 1, 1].cpu().numpy()[new]
             out["aim_offset_m"][new] = path_offset(local, vlocal).cpu().numpy()[new]
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
+            out["along_palm"][new] = arrival_direction(vlocal.cpu().numpy())[new]
         started |= env.pro_on
         finished = done.bool() & ~ended
         out["held"][finished.cpu().numpy()] = env.last_flags["held_at_end"][finished].cpu().numpy()
@@ -91,6 +105,8 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
         s["in_front"] = float(m["in_front"][ok].mean())
         s["within_45_deg"] = float((m["approach_deg"][ok] < 45).mean())
         s["within_60_deg"] = float((m["approach_deg"][ok] < 60).mean())
+        along = m["along_palm"][ok]
+        s["along_palm"] = {d: float((along == d).mean()) for d in sorted(set(along))}
     return s
 
 

@@ -113,6 +113,12 @@ class ReactiveConfig:
     (where it will land, not where it is at the hit: hit_centre_bonus; none where the path does not reach the
     plane). A scripted grasp holds 17.6% of head-on arrivals at the palm centre and 5.5% over a 3 cm disc
     (TRAINING.md)."""
+    hit_tips_bonus: float = 0.0
+    """Ours (session 13; 0: off): a palm hit pays hit_tips_bonus x r_forward x clamp((u + 0.3) / 0.6, 0, 1) more,
+    u the share of the object's velocity relative to the palm that runs along the fingers (the wrist frame's +y;
+    u > 0 towards the fingertips): all of it for an object sliding towards the fingertips, half head-on or
+    sideways, none towards the wrist. A scripted grasp holds none of the arrivals that move towards the wrist, and
+    the shipped reactive brain hands over 65-67% of its objects so (TRAINING.md)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -125,7 +131,7 @@ class ReactiveConfig:
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
         "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
         "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
-        "hit_aim_bonus": NON_NEGATIVE,
+        "hit_aim_bonus": NON_NEGATIVE, "hit_tips_bonus": NON_NEGATIVE,
         "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -215,6 +221,9 @@ class ReactiveEnv(BatchedVecEnv):
             off = path_offset(self._obj_in_palm(), (v_rel[:, None] @ self._wrist_R)[:, 0])
             aim = (1.0 - off / 0.05).clamp(min=0.0).nan_to_num(0.0)
             hit_value = hit_value + c.hit_aim_bonus * terms[:, 2] * aim
+        if c.hit_tips_bonus:
+            u = (v_rel * self._wrist_R[:, :, 1]).sum(dim=1) / self.hit_rel_speed.clamp(min=1e-9)
+            hit_value = hit_value + c.hit_tips_bonus * terms[:, 2] * ((u + 0.3) / 0.6).clamp(0.0, 1.0)
         reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
