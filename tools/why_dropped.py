@@ -70,10 +70,10 @@ def main(argv=None) -> int:
     fate = np.array([""] * n, dtype=object)
     side = np.array([""] * n, dtype=object)
     lost_at = np.full(n, -1)
-    up = np.array([quat_to_matrix(q)[1, 2] for q in env.sim.state.wrist_rot.numpy()])  # palm normal's world up
-    fingers_up = np.array([quat_to_matrix(q)[1, 1] for q in env.sim.state.wrist_rot.numpy()])
-    v0 = np.stack([quat_to_matrix(q).T @ v for q, v in zip(env.sim.state.wrist_rot.numpy(),
-                                                           env.sim.state.obj_vel.numpy())])
+    rots = [quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()]
+    up = np.array([R[1, 2] for R in rots])  # palm normal's world up
+    fingers_up = np.array([R[1, 1] for R in rots])
+    v0 = np.stack([R.T @ v for R, v in zip(rots, env.sim.state.obj_vel.numpy())])
     along = arrival_direction(v0)
     step = 0
     while not ended.all():
