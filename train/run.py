@@ -220,6 +220,10 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         check_settings(env_config_class(learner), cfg.env)
     except ValueError as exc:
         raise ValueError(f"config file {config!r}, \"env\": {exc}") from None
+    if learner == "proactive" and cfg.env and cfg.env.get("handover_bank"):
+        from warp_hand.envs.handover_bank import load as load_bank
+
+        load_bank(cfg.env["handover_bank"])  # a bad bank is an error before anything is written
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):

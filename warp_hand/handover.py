@@ -18,7 +18,12 @@ proactive brain started, as its first decision saw it (the end of the tick befor
   fingertips, the wrist, or sideways), summarized as shares;
 - held: the env's held_at_end at the end of the proactive phase.
 
+With --record FILE it also writes the hand-overs themselves (shape, wrist rotation, the object's state relative to
+the palm centre; warp_hand.envs.handover_bank), for the proactive environment to train on
+(ProactiveConfig.handover_bank).
+
     warp-hand handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic] [--device D]
+                       [--record FILE.npz]
     (also python -m warp_hand.handover)
 """
 from __future__ import annotations
@@ -28,14 +33,18 @@ import json
 
 import numpy as np
 import torch
+import warp as wp
 
 from .asset_files import HAND_KINDS
+from .envs import handover_bank
 from .envs.reactive import path_offset
 from .envs.timing import TimingEnv
 
 FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m", "in_front", "along_palm",
           "held")
 MEASURED = FIELDS[:6]  # the real-valued fields, summarized by percentiles
+BANK = {"shape": 1, "wrist_rot": 4, "rel_pos": 3, "rel_vel": 3, "obj_rot": 4, "obj_omega": 3}
+"""The recorded state (handover_bank.KEYS less held), kept by measure() as "bank_<name>" (env, size)."""
 
 
 def arrival_direction(v: np.ndarray) -> np.ndarray:
@@ -56,6 +65,8 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     out["in_front"] = np.zeros(n, bool)
     out["along_palm"] = np.full(n, "", dtype=object)
     out["held"] = np.zeros(n, bool)
+    for k, size in BANK.items():
+        out[f"bank_{k}"] = np.full((n, size), np.nan)
     started = torch.zeros(n, dtype=torch.bool, device=env.device)
     ended = torch.zeros(n, dtype=torch.bool, device=env.device)
     obs = env.get_observations()["policy"]
@@ -70,6 +81,10 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
         local = (rel[:, None] @ re._wrist_R)[:, 0]
         vlocal = (vrel[:, None] @ re._wrist_R)[:, 0]
         palm_before = palm
+        st = env.sim.state
+        state = {"shape": re.shape[:, None].float(), "wrist_rot": wp.to_torch(st.wrist_rot), "rel_pos": rel,
+                 "rel_vel": vrel, "obj_rot": wp.to_torch(st.obj_rot), "obj_omega": wp.to_torch(st.obj_omega)}
+        state = {k: v.detach().cpu().numpy().copy() for k, v in state.items()}  # before the tick moves them
         obs, _, done, _ = env.step(meta(obs))
         obs = obs["policy"]
         new = (env.pro_on & ~started).cpu().numpy()
@@ -83,6 +98,8 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["aim_offset_m"][new] = path_offset(local, vlocal).cpu().numpy()[new]
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
             out["along_palm"][new] = arrival_direction(vlocal.cpu().numpy())[new]
+            for k, v in state.items():
+                out[f"bank_{k}"][new] = v[new]
         started |= env.pro_on
         finished = done.bool() & ~ended
         out["held"][finished.cpu().numpy()] = env.last_flags["held_at_end"][finished].cpu().numpy()
@@ -122,6 +139,8 @@ def main(argv=None) -> int:
     p.add_argument("--proactive", choices=("heuristic", "trained"), default="trained")
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=5)
+    p.add_argument("--record", default=None, metavar="FILE.npz",
+                   help="write the hand-overs for ProactiveConfig.handover_bank (the throws whose proactive brain started)")
     a = p.parse_args(argv)
     if a.throws < 1:
         p.error(f"--throws must be at least 1, not {a.throws}")
@@ -131,13 +150,36 @@ def main(argv=None) -> int:
     err = _device_ok(a.device)
     if err:
         p.error(err)
+    if a.record:
+        from .output_dir import check_writable_file
+
+        err = check_writable_file(a.record)
+        if err:
+            p.error(f"--record: {err}")
     try:
         reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     except PolicyError as exc:
         p.error(str(exc))
     env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed))
-    print(json.dumps(summarize(measure(env, meta))))
+    m = measure(env, meta)
+    print(json.dumps(summarize(m)))
+    if a.record:
+        entries = bank_entries(m)
+        if not len(entries["shape"]):
+            print(f"no proactive brain started: {a.record} not written")
+            return 1
+        handover_bank.save(a.record, entries)
+        print(f"{len(entries['shape'])} hand-overs written to {a.record}")
     return 0
+
+
+def bank_entries(m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The hand-overs of measure()'s envs whose proactive brain started, as handover_bank.save takes them."""
+    ok = ~np.isnan(m["dist_m"])
+    entries = {k: m[f"bank_{k}"][ok] for k in BANK}
+    entries["shape"] = entries["shape"][:, 0].astype(np.int64)
+    entries["held"] = m["held"][ok]
+    return entries
 
 
 if __name__ == "__main__":

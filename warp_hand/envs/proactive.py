@@ -32,6 +32,8 @@ from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE, PALM_UP_FLAT
 from ..sim import HandSim
 from .common import BatchedVecEnv
+from .handover_bank import HandoverBank
+from .reactive import quat_matrix
 from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("inside", "thumb", "outside", "distance", "steady")
@@ -77,6 +79,16 @@ class ProactiveConfig:
     """0 (the thesis): every throw aims at the palm centre. > 0: at a point drawn uniformly from the disc of this
     radius [m] about it in the palm's plane. In the whole pipeline the objects cross the palm plane a median 5.0
     cm from the palm centre (10th-90th percentile 1.7-11.4 cm; session 6, 256 throws, shipped brains)."""
+    handover_bank: str = ""
+    """"" (the thesis's setting and ours): the throws above. A path: each new episode's hand rotation and object
+    state (relative to the palm centre) are drawn from this bank of recorded pipeline hand-overs (`warp-hand
+    handover --record FILE`; warp_hand.envs.handover_bank) among its entries of the shape the curriculum chose;
+    pose, the turns, distance, speed, approach and aim are then unused. Our addition (session 14): the brain
+    trains on what the reactive brain hands over, not on a parametric guess at it."""
+    handover_bank_order: str = "by_shape"
+    """How a bank's entries are drawn. "by_shape": at random among those of the shape the curriculum chose.
+    "in_order" (evaluation): env e's k-th episode replays entry (e + (k - 1) num_envs) mod N with its own shape,
+    so num_envs = N episodes replay every hand-over once (the curriculum's shapes are then unused)."""
     touch_latch: bool = False
     """False (the thesis): the touch sensors are observed as they are at the decision instant. True: a sensor
     reads 1 if it touched the object at any substep since the last decision (an impact on the skeleton hand
@@ -114,7 +126,8 @@ class ProactiveConfig:
         "speed": Limit(0.0, ordered=True), "rot_z_deg": Limit(0.0, 180.0), "rot_x_deg": Limit(0.0, 180.0),
         "rot_x_mid_deg": Limit(-90.0, 90.0),
         "approach_deg": Limit(0.0, 90.0), "aim_offset": Limit(0.0, 0.2), "action_strength_deg": POSITIVE,
-        "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE}
+        "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE,
+        "handover_bank_order": Limit(choices=("by_shape", "in_order"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -185,6 +198,7 @@ class ProactiveEnv(BatchedVecEnv):
         self._shape_size = wp.array(np.stack([s.size for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
         self._shape_mass = wp.array([s.mass for s in table], dtype=float, device=d)
         self._shape_inertia = wp.array(np.stack([s.inertia for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
+        self.bank = HandoverBank(c.handover_bank, len(table), self.device) if c.handover_bank else None
         self.set_shapes(c.shapes)
         n = num_envs
         self.obs_dim = self.obs_size(m)
@@ -227,6 +241,8 @@ class ProactiveEnv(BatchedVecEnv):
         shapes = tuple(int(s) for s in shapes)
         if not shapes or any(s not in range(len(self.model.objects.shapes)) for s in shapes):
             raise ValueError(f"shapes must be ids among {self.model.objects.describe()}, not {shapes}")
+        if self.bank is not None and self.cfg.handover_bank_order == "by_shape":
+            self.bank.check_shapes(shapes)
         self.cfg.shapes = shapes
         self._allowed = wp.array(shapes, dtype=int, device=self.model.device)
 
@@ -294,8 +310,37 @@ class ProactiveEnv(BatchedVecEnv):
                           c.aim_offset, m.gravity],
                   outputs=[self._mask, self._wrist_pos, self._wrist_rot, *self._obj, m.obj_shape, m.obj_size,
                            m.obj_mass, m.obj_inertia], device=m.device)
+        if self.bank is not None:
+            self._from_bank()
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
         self._steps_t.mul_(1 - wp.to_torch(self._mask))
+
+    def _from_bank(self) -> None:
+        """The hand's rotation and the object's state of the new episodes from bank entries of their shapes (the
+        kernel above drew the shapes, sizes and the episode counters), the palm centre where the throws put it."""
+        c, b = self.cfg, self.bank
+        m = self.model
+        new = wp.to_torch(self._mask).bool()[:, None]
+        if c.handover_bank_order == "in_order":
+            e = torch.arange(self.num_envs, device=self.device)
+            k = b.in_order(e + (wp.to_torch(self._episode).to(torch.int64) - 1) * self.num_envs)
+            shape = wp.to_torch(m.obj_shape)
+            shape.copy_(torch.where(new[:, 0], b.shape[k].to(shape.dtype), shape))
+            for out, table in ((m.obj_size, self._shape_size), (m.obj_mass, self._shape_mass),
+                               (m.obj_inertia, self._shape_inertia)):
+                t = wp.to_torch(out)
+                t.copy_(torch.where(new if t.dim() == 2 else new[:, 0], wp.to_torch(table)[shape.long()], t))
+        else:
+            k = b.draw(c.seed, wp.to_torch(m.obj_shape), wp.to_torch(self._episode))
+        palm = torch.tensor(c.base_pos, device=self.device) + torch.as_tensor(PALM_CENTRE, dtype=torch.float32,
+                                                                               device=self.device)
+        rot = b.wrist_rot[k]
+        wrist = palm - (quat_matrix(rot) @ torch.as_tensor(PALM_CENTRE, dtype=torch.float32,
+                                                           device=self.device)[:, None])[..., 0]
+        for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], palm + b.rel_pos[k]),
+                           (self._obj[1], b.obj_rot[k]), (self._obj[2], b.rel_vel[k]), (self._obj[3], b.obj_omega[k])):
+            t = wp.to_torch(out)
+            t.copy_(torch.where(new, value, t))
 
     def _observe(self) -> None:
         observe(self.sim, self._obs_wp[self._which], self.cfg.touch_latch)

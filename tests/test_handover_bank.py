@@ -1,0 +1,154 @@
+"""Recorded hand-overs (warp_hand/envs/handover_bank.py, ProactiveConfig.handover_bank): the proactive env started
+from a pipeline's hand-over sees the geometry the pipeline measured (through the arm's host kinematics there,
+the Warp state here), draws entries of the curriculum's shape, and a bad bank file is one clear error."""
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from warp_hand.arm import ArmSpec
+from warp_hand.envs.handover_bank import KEYS, BankError, load, save
+from warp_hand.envs.proactive import ProactiveConfig, ProactiveEnv
+from warp_hand.envs.reactive import path_offset
+from warp_hand.envs.timing import TimingConfig, TimingEnv
+from warp_hand.handover import bank_entries, measure
+from warp_hand.heuristics import MetaHeuristic
+from warp_hand.rotations import quat_to_matrix
+from warp_hand.scenarios import PALM_CENTRE
+
+
+def still(k):
+    return lambda obs: torch.zeros(obs.shape[0], k)
+
+
+def synthetic(shapes, **changes):
+    """A valid bank: entry i has rel_pos (0, 0.1, 0.01 i), so that a draw can be told by its z."""
+    n = len(shapes)
+    quat = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+    arrays = {"shape": np.asarray(shapes, dtype=np.int64), "wrist_rot": quat, "obj_rot": quat.copy(),
+              "rel_pos": np.stack([[0.0, 0.1, 0.01 * i] for i in range(n)]), "rel_vel": np.tile([0.0, -4.0, 0.0], (n, 1)),
+              "obj_omega": np.zeros((n, 3)), "held": np.zeros(n, bool)}
+    arrays.update(changes)
+    return arrays
+
+
+def test_a_pipeline_hand_over_replays_with_the_geometry_the_pipeline_measured(tmp_path):
+    env = TimingEnv(3, still(7), still(17), "cpu", TimingConfig(hand="skeleton", seed=3))
+    wpos, wquat = ArmSpec.load().fk(np.radians(env.reactive_env.cfg.start_pose_deg))
+    R0 = quat_to_matrix(wquat)
+    palm0 = wpos + R0 @ np.asarray(PALM_CENTRE)
+    # three throws from 2-2.5 m at points near the still arm's palm: each comes within the heuristic's 24 cm
+    start = palm0 + np.array([[0.3, 0.4, 2.0], [-0.4, 0.2, 2.2], [0.1, -0.1, 2.5]])
+    target = palm0 + np.array([[0.02, 0.0, 0.05], [-0.03, 0.04, 0.0], [0.0, -0.02, 0.1]]) @ R0.T  # palm frame
+    env.set_throws(torch.tensor([0, 1, 2]), torch.tensor(start, dtype=torch.float32),
+                   torch.tensor(target, dtype=torch.float32), 2.0)
+    m = measure(env, MetaHeuristic(0.24))
+    entries = bank_entries(m)
+    assert len(entries["shape"]) == 3
+    path = str(tmp_path / "bank.npz")
+    save(path, entries)
+    shapes = tuple(sorted(set(entries["shape"].tolist())))
+    pro = ProactiveEnv(32, "cpu", ProactiveConfig(hand="skeleton", shapes=shapes, handover_bank=path, seed=1))
+    rot = pro._wrist_rot.numpy().astype(float)
+    R = np.stack([quat_to_matrix(q) for q in rot])
+    palm = pro._wrist_pos.numpy() + np.einsum("eij,j->ei", R, np.asarray(PALM_CENTRE))
+    assert np.allclose(palm, np.asarray(pro.cfg.base_pos) + PALM_CENTRE, atol=1e-5)  # the palm centre stays put
+    rel = pro._obj[0].numpy() - palm
+    vel = pro._obj[2].numpy()
+    local, vlocal = np.einsum("eji,ej->ei", R, rel), np.einsum("eji,ej->ei", R, vel)  # wrist frame
+    ok = ~np.isnan(m["dist_m"])
+    seen = set()
+    for e in range(pro.num_envs):
+        k = int(np.argmin(np.abs(m["dist_m"][ok] - np.linalg.norm(rel[e]))))  # which hand-over this env drew
+        seen.add(k)
+        assert abs(np.linalg.norm(rel[e]) - m["dist_m"][ok][k]) < 1e-5
+        assert abs(np.linalg.norm(vel[e]) - m["rel_speed_m_s"][ok][k]) < 1e-4
+        approach = np.degrees(np.arccos(np.clip(-vlocal[e, 2] / np.linalg.norm(vlocal[e]), -1, 1)))
+        assert abs(approach - m["approach_deg"][ok][k]) < 0.05
+        assert abs(R[e, 1, 2] - m["palm_up"][ok][k]) < 1e-4 and abs(R[e, 1, 1] - m["fingers_up"][ok][k]) < 1e-4
+        off = path_offset(torch.tensor(local[e:e + 1]), torch.tensor(vlocal[e:e + 1])).numpy()[0]
+        assert np.isnan(off) == np.isnan(m["aim_offset_m"][ok][k])
+        assert np.isnan(off) or abs(off - m["aim_offset_m"][ok][k]) < 1e-4
+        assert pro.model.obj_shape.numpy()[e] == entries["shape"][k]
+    assert len(seen) == len(entries["shape"])  # 32 draws over a few entries reach every one
+
+
+def test_draws_take_the_curriculum_shape_and_repeat_with_the_seed(tmp_path):
+    path = str(tmp_path / "bank.npz")
+    shapes = [0, 0, 1, 0, 1]
+    save(path, synthetic(shapes))
+
+    def drawn(seed, lesson=(0, 1)):
+        env = ProactiveEnv(64, "cpu", ProactiveConfig(hand="skeleton", shapes=lesson, handover_bank=path, seed=seed))
+        z = env._obj[0].numpy()[:, 2] - (env.cfg.base_pos[2] + PALM_CENTRE[2])
+        return np.rint(z / 0.01).astype(int), env.model.obj_shape.numpy()
+
+    idx, shape = drawn(0)
+    assert all(shapes[i] == s for i, s in zip(idx, shape))  # each env's entry is of its own shape
+    assert set(idx) == set(range(5))
+    again, _ = drawn(0)
+    other, _ = drawn(1)
+    assert np.array_equal(idx, again) and not np.array_equal(idx, other)
+    sphere_only, s = drawn(0, lesson=(0,))
+    assert set(s) == {0} and set(sphere_only) == {0, 1, 3}
+    with pytest.raises(BankError, match="no entry of shape id"):
+        ProactiveEnv(4, "cpu", ProactiveConfig(hand="skeleton", shapes=(0, 2), handover_bank=path))
+
+
+def test_a_reset_draws_a_new_entry(tmp_path):
+    """The draw depends on the env's episode count: an env that starts again gets another hand-over."""
+    path = str(tmp_path / "bank.npz")
+    save(path, synthetic([0] * 50))
+    env = ProactiveEnv(8, "cpu", ProactiveConfig(hand="skeleton", shapes=(0,), handover_bank=path))
+    first = env._obj[0].numpy().copy()
+    env._reset(torch.ones(8, dtype=torch.bool))
+    assert (np.abs(env._obj[0].numpy() - first).max(axis=1) > 1e-6).sum() >= 6  # 50 entries: a repeat is rare
+
+
+def test_bad_bank_files_are_one_clear_error(tmp_path):
+    good = str(tmp_path / "good.npz")
+    save(good, synthetic([0, 1]))
+    assert not list(tmp_path.glob("*.part"))  # written through a rename
+    assert set(load(good)) >= set(KEYS)
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(open(good, "rb").read()[:200])
+    cases = {str(tmp_path / "absent.npz"): "does not exist", str(truncated): "cannot be read"}
+    for name, arrays, why in (("nan", synthetic([0, 1], rel_vel=np.full((2, 3), np.nan)), "NaN"),
+                              ("ids", synthetic([0, 7]), "shape ids must be"),
+                              ("wide", synthetic([0, 1], rel_pos=np.zeros((2, 4))), "rel_pos has shape")):
+        p = tmp_path / f"{name}.npz"
+        np.savez(p, version=np.int64(1), **arrays)
+        cases[str(p)] = why
+    old = tmp_path / "old.npz"
+    np.savez(old, version=np.int64(0), **synthetic([0]))
+    cases[str(old)] = "not of format 1"
+    for path, why in cases.items():
+        with pytest.raises(BankError, match=why) as e:
+            load(path)
+        assert path in str(e.value)
+
+
+def test_training_with_a_missing_bank_stops_before_writing(tmp_path):
+    from train.run import train
+
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text(json.dumps({"env": {"handover_bank": str(tmp_path / "absent.npz")}}))
+    out = tmp_path / "run"
+    with pytest.raises(ValueError, match="does not exist"):
+        train("proactive", str(out), num_envs=2, max_iterations=1, config=str(cfg), hand="skeleton", progress=False)
+    assert not out.exists()
+
+
+def test_in_order_replays_every_entry_once_with_its_shape(tmp_path):
+    path = str(tmp_path / "bank.npz")
+    shapes = [2, 0, 3, 1, 0, 2]
+    save(path, synthetic(shapes))
+    env = ProactiveEnv(6, "cpu", ProactiveConfig(hand="skeleton", shapes=(1,), handover_bank=path,
+                                                 handover_bank_order="in_order"))
+    z = env._obj[0].numpy()[:, 2] - (env.cfg.base_pos[2] + PALM_CENTRE[2])
+    assert np.array_equal(np.rint(z / 0.01).astype(int), np.arange(6))
+    assert env.model.obj_shape.numpy().tolist() == shapes  # the bank's shapes, not the lesson's
+    sizes = np.stack([s.size for s in env.model.objects.shapes])[shapes]
+    assert np.allclose(env.model.obj_size.numpy(), sizes)
+    assert np.allclose(env.model.obj_mass.numpy(), [env.model.objects.shapes[s].mass for s in shapes])

@@ -1,0 +1,60 @@
+"""A training checkpoint for `warp-hand train --init` from an exported policy (policy.pt, TorchScript), whose run's
+checkpoints are gone: the shipped brains are exported policies only.
+
+The actor (observation normalizer and MLP) is the policy's; the exploration std is --std for every action; the
+critic and the run's infos (format, meta, curriculum) come from a donor checkpoint of the same learner and
+observation size (its optimizer state is dropped: --init starts a fresh optimizer anyway).
+
+    python tools/checkpoint_from_policy.py assets/policies/proactive_soft.pt --donor runs/X/latest.pt \
+        --std 0.1 --out runs/proactive_soft_init.pt
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+
+def convert(policy: str, donor: str, std: float) -> dict:
+    from train.run import read_checkpoint
+
+    infos = read_checkpoint(donor, "proactive")
+    actor = {k: v.clone() for k, v in torch.jit.load(policy, map_location="cpu").state_dict().items()}
+    d = torch.load(donor, weights_only=False, map_location="cpu")
+    want = {k for k in d["actor_state_dict"] if k != "distribution.std_param"}
+    if set(actor) != want:
+        raise ValueError(f"{policy!r} holds {sorted(actor)}, the donor's actor {sorted(want)}")
+    for k in want:
+        if actor[k].shape != d["actor_state_dict"][k].shape:
+            raise ValueError(f"{policy!r}: {k} is {tuple(actor[k].shape)}, the donor's "
+                             f"{tuple(d['actor_state_dict'][k].shape)} (another observation or action size)")
+    actor["distribution.std_param"] = torch.full_like(d["actor_state_dict"]["distribution.std_param"], std)
+    return {"actor_state_dict": actor, "critic_state_dict": d["critic_state_dict"], "iter": 0, "infos": infos}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("policy")
+    p.add_argument("--donor", required=True, help="a proactive checkpoint of the same observation size (critic, infos)")
+    p.add_argument("--std", type=float, default=0.1)
+    p.add_argument("--out", required=True)
+    a = p.parse_args(argv)
+    if a.std <= 0:
+        p.error("--std must be positive")
+    try:
+        ckpt = convert(a.policy, a.donor, a.std)
+    except (ValueError, RuntimeError, OSError) as exc:
+        p.error(str(exc))
+    torch.save(ckpt, a.out + ".part")
+    os.replace(a.out + ".part", a.out)
+    print(f"wrote {a.out}: actor of {a.policy}, std {a.std}, critic of {a.donor}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,123 @@
+"""Recorded hand-overs: the proactive brain's first state in the whole pipeline, replayed as the proactive
+environment's throws (ProactiveConfig.handover_bank).
+
+The proactive environment's own throws are a parametric guess at what the pipeline hands over (speed, cone,
+disc, the hand's tilt); `warp-hand handover --record FILE` writes what it did hand over, per throw: the
+object's shape, the wrist's world rotation, the object's position and velocity relative to the palm centre
+(the velocity minus the palm's over the last arm tick), its rotation and angular velocity, all in world axes,
+and whether the pipeline held it. A ProactiveEnv with a bank sets each new episode's hand and object from a
+draw among the bank's entries of the shape its curriculum chose, with the palm centre where its own throws
+put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving; holding it
+still there changed the held rate within the noise, TRAINING.md) and the fingers start open and at rest.
+
+File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1) and `version` (FORMAT).
+"""
+from __future__ import annotations
+
+import os
+import zipfile
+
+import numpy as np
+import torch
+
+FORMAT = 1
+KEYS = {"shape": (), "wrist_rot": (4,), "rel_pos": (3,), "rel_vel": (3,), "obj_rot": (4,), "obj_omega": (3,),
+        "held": ()}
+"""Array name -> the shape of one entry (quaternions x, y, z, w as Warp stores them)."""
+
+
+class BankError(ValueError):
+    """A hand-over bank that cannot be used, with the reason and the file's name."""
+
+
+def save(path: str, arrays: dict[str, np.ndarray]) -> None:
+    """Write a bank (arrays: KEYS) through a temporary file and a rename: never half a file."""
+    n = len(arrays["shape"])
+    for k, tail in KEYS.items():
+        if np.shape(arrays[k]) != (n, *tail):
+            raise ValueError(f"bank array {k!r} must have shape {(n, *tail)}, not {np.shape(arrays[k])}")
+    tmp = f"{path}.part"
+    with open(tmp, "wb") as f:
+        np.savez_compressed(f, version=np.int64(FORMAT), **{k: _stored(k, arrays[k]) for k in KEYS})
+    os.replace(tmp, path)
+
+
+def _stored(name: str, a) -> np.ndarray:
+    """The dtype a bank keeps: shape ids int64, held bool, the rest float32 (what the env computes in)."""
+    return np.asarray(a, dtype={"shape": np.int64, "held": bool}.get(name, np.float32))
+
+
+def load(path: str, num_shapes: int = 4) -> dict[str, np.ndarray]:
+    """The bank's arrays, checked: present, readable, this format, the right shapes, finite, shape ids in
+    range; a BankError names the file and what is wrong."""
+    if not os.path.isfile(path):
+        raise BankError(f"handover bank {path!r} does not exist")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+        raise BankError(f"handover bank {path!r} cannot be read ({exc.__class__.__name__}: {exc})") from None
+    if "version" not in data or int(data["version"]) != FORMAT:
+        raise BankError(f"handover bank {path!r} is not of format {FORMAT} (version {data.get('version')!r})")
+    missing = sorted(set(KEYS) - set(data))
+    if missing:
+        raise BankError(f"handover bank {path!r} lacks {', '.join(missing)}")
+    n = len(data["shape"])
+    if n < 1:
+        raise BankError(f"handover bank {path!r} is empty")
+    for k, tail in KEYS.items():
+        if data[k].shape != (n, *tail):
+            raise BankError(f"handover bank {path!r}: {k} has shape {data[k].shape}, not {(n, *tail)}")
+        if data[k].dtype.kind == "f" and not np.isfinite(data[k]).all():
+            raise BankError(f"handover bank {path!r}: {k} holds NaN or inf")
+    if data["shape"].min() < 0 or data["shape"].max() >= num_shapes:
+        raise BankError(f"handover bank {path!r}: shape ids must be 0..{num_shapes - 1}")
+    return data
+
+
+def _uniform(seed: int, env: torch.Tensor, episode: torch.Tensor) -> torch.Tensor:
+    """A uniform number in [0, 1) per env from (seed, env, episode), the same on every device (an integer
+    hash, not torch's generators, whose streams differ between the CPU and CUDA)."""
+    h = (seed * 0x9E3779B1 + env * 0x85EBCA77 + episode * 0xC2B2AE3D) & 0xFFFFFFFF
+    for mult in (0x7FEB352D, 0x846CA68B):
+        h = ((h ^ (h >> 16)) * mult) & 0xFFFFFFFF
+    h = h ^ (h >> 16)
+    return h.double() / 2.0 ** 32
+
+
+class HandoverBank:
+    """A loaded bank on a torch device, sorted by shape, that draws entries for new episodes."""
+
+    def __init__(self, path: str, num_shapes: int, device: torch.device):
+        data = load(path, num_shapes)
+        order = np.argsort(data["shape"], kind="stable")
+        self.path = path
+        self.size = len(order)
+        t = lambda k: torch.as_tensor(data[k][order], dtype=torch.float32, device=device)  # noqa: E731
+        self.wrist_rot, self.rel_pos, self.rel_vel = t("wrist_rot"), t("rel_pos"), t("rel_vel")
+        self.obj_rot, self.obj_omega = t("obj_rot"), t("obj_omega")
+        self.held = torch.as_tensor(data["held"][order].astype(bool), device=device)
+        self.shape = torch.as_tensor(data["shape"][order], dtype=torch.int64, device=device)
+        self._order = torch.as_tensor(np.argsort(order, kind="stable"), dtype=torch.int64, device=device)
+        counts = np.bincount(data["shape"], minlength=num_shapes)
+        self.counts = torch.as_tensor(counts, dtype=torch.int64, device=device)
+        self.offsets = torch.as_tensor(np.concatenate([[0], np.cumsum(counts)[:-1]]), dtype=torch.int64,
+                                       device=device)
+
+    def check_shapes(self, shapes) -> None:
+        """A BankError if a shape that may be thrown has no entry."""
+        lacking = [s for s in shapes if int(self.counts[s]) == 0]
+        if lacking:
+            raise BankError(f"handover bank {self.path!r} has no entry of shape id(s) {lacking}")
+
+    def in_order(self, i: torch.Tensor) -> torch.Tensor:
+        """The sorted indices of the file's entries i mod N (the file's order, not the shape-sorted one)."""
+        return self._order[i % self.size]
+
+    def draw(self, seed: int, shape: torch.Tensor, episode: torch.Tensor) -> torch.Tensor:
+        """Entry indices (env,), each among the entries of its env's shape, from (seed, env, episode)."""
+        env = torch.arange(len(shape), device=shape.device, dtype=torch.int64)
+        u = _uniform(seed, env, episode.to(torch.int64))
+        s = shape.to(torch.int64)
+        k = (u * self.counts[s].double()).to(torch.int64).clamp(max=self.counts[s] - 1)
+        return self.offsets[s] + k
