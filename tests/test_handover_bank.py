@@ -27,7 +27,8 @@ def synthetic(shapes, **changes):
     n = len(shapes)
     quat = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
     arrays = {"shape": np.asarray(shapes, dtype=np.int64), "wrist_rot": quat, "obj_rot": quat.copy(),
-              "rel_pos": np.stack([[0.0, 0.1, 0.01 * i] for i in range(n)]), "rel_vel": np.tile([0.0, -4.0, 0.0], (n, 1)),
+              "rel_pos": np.stack([[0.0, 0.1, 0.01 * i] for i in range(n)]),
+              "rel_vel": np.tile([0.0, -4.0, 0.0], (n, 1)),
               "obj_omega": np.zeros((n, 3)), "held": np.zeros(n, bool)}
     arrays.update(changes)
     return arrays

@@ -140,7 +140,8 @@ def main(argv=None) -> int:
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=5)
     p.add_argument("--record", default=None, metavar="FILE.npz",
-                   help="write the hand-overs for ProactiveConfig.handover_bank (the throws whose proactive brain started)")
+                   help="write the hand-overs (the throws whose proactive brain started) for "
+                        "ProactiveConfig.handover_bank")
     a = p.parse_args(argv)
     if a.throws < 1:
         p.error(f"--throws must be at least 1, not {a.throws}")
