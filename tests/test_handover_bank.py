@@ -83,7 +83,9 @@ def test_draws_take_the_curriculum_shape_and_repeat_with_the_seed(tmp_path):
     def drawn(seed, lesson=(0, 1)):
         env = ProactiveEnv(64, "cpu", ProactiveConfig(hand="skeleton", shapes=lesson, handover_bank=path, seed=seed))
         z = env._obj[0].numpy()[:, 2] - (env.cfg.base_pos[2] + PALM_CENTRE[2])
-        return np.rint(z / 0.01).astype(int), env.model.obj_shape.numpy()
+        idx = np.rint(z / 0.01).astype(int)
+        assert np.array_equal(env.bank_entry.numpy(), idx)  # bank_entry names the file's entry
+        return idx, env.model.obj_shape.numpy()
 
     idx, shape = drawn(0)
     assert all(shapes[i] == s for i, s in zip(idx, shape))  # each env's entry is of its own shape
@@ -150,6 +152,7 @@ def test_in_order_replays_every_entry_once_with_its_shape(tmp_path):
     z = env._obj[0].numpy()[:, 2] - (env.cfg.base_pos[2] + PALM_CENTRE[2])
     assert np.array_equal(np.rint(z / 0.01).astype(int), np.arange(6))
     assert env.model.obj_shape.numpy().tolist() == shapes  # the bank's shapes, not the lesson's
+    assert env.bank_entry.tolist() == list(range(6))  # the entries' indices in the file
     sizes = np.stack([s.size for s in env.model.objects.shapes])[shapes]
     assert np.allclose(env.model.obj_size.numpy(), sizes)
     assert np.allclose(env.model.obj_mass.numpy(), [env.model.objects.shapes[s].mass for s in shapes])

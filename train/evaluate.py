@@ -52,6 +52,8 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
     count = np.zeros(4, dtype=int)
     wins = np.zeros(4, dtype=int)
     angles, speeds, jitters = [], [], []
+    bank = getattr(env, "bank", None)
+    pairs = np.zeros((2, 2), dtype=int)  # [held in the pipeline, held here] over the bank's replayed entries
     for steps in play_rounds(env, act, episodes, max_steps):
         ok = np.zeros(num_envs, bool)
         angle = np.full(num_envs, np.nan)
@@ -68,6 +70,8 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
         if learner == "reactive":
             jitters.append(arm_jitter(np.array(arm_q), env.dt))
         shapes = _shapes(env, learner).cpu().numpy()  # the round's throws (no auto-reset within a round)
+        if bank is not None:
+            np.add.at(pairs, (bank.held_in_file[env.bank_entry].cpu().numpy().astype(int), ok.astype(int)), 1)
         angles.append(angle[ok])
         speeds.append(speed[ok])
         count += np.bincount(shapes, minlength=4)
@@ -78,6 +82,10 @@ def evaluate(learner: str, policy_path: str, num_envs: int = 256, episodes: int 
            "success": float(wins.sum()) / max(int(count.sum()), 1), "per_shape": per}
     if noise_std > 0.0:
         res["noise_std"] = noise_std
+    if bank is not None:  # a recorded hand-over bank: here against the pipeline that recorded it, throw by throw
+        res["bank"] = {"file": bank.path, "entries": bank.size, "held_here_and_in_pipeline": int(pairs[1, 1]),
+                       "held_here_only": int(pairs[0, 1]), "held_in_pipeline_only": int(pairs[1, 0]),
+                       "held_in_neither": int(pairs[0, 0]), "pipeline_held": float(pairs[1].sum() / pairs.sum())}
     if learner == "reactive":
         a = np.concatenate(angles)
         res["arm_jitter_per_s"] = float(np.concatenate(jitters).mean())

@@ -98,6 +98,8 @@ class HandoverBank:
         self.obj_rot, self.obj_omega = t("obj_rot"), t("obj_omega")
         self.held = torch.as_tensor(data["held"][order].astype(bool), device=device)
         self.shape = torch.as_tensor(data["shape"][order], dtype=torch.int64, device=device)
+        self.held_in_file = torch.as_tensor(data["held"].astype(bool), device=device)  # in the file's order
+        self.file_index = torch.as_tensor(order, dtype=torch.int64, device=device)  # sorted position -> file's
         self._order = torch.as_tensor(np.argsort(order, kind="stable"), dtype=torch.int64, device=device)
         counts = np.bincount(data["shape"], minlength=num_shapes)
         self.counts = torch.as_tensor(counts, dtype=torch.int64, device=device)

@@ -317,7 +317,8 @@ class ProactiveEnv(BatchedVecEnv):
 
     def _from_bank(self) -> None:
         """The hand's rotation and the object's state of the new episodes from bank entries of their shapes (the
-        kernel above drew the shapes, sizes and the episode counters), the palm centre where the throws put it."""
+        kernel above drew the shapes, sizes and the episode counters), the palm centre where the throws put it;
+        bank_entry (env,) keeps each env's entry (its index in the file)."""
         c, b = self.cfg, self.bank
         m = self.model
         new = wp.to_torch(self._mask).bool()[:, None]
@@ -332,6 +333,7 @@ class ProactiveEnv(BatchedVecEnv):
                 t.copy_(torch.where(new if t.dim() == 2 else new[:, 0], wp.to_torch(table)[shape.long()], t))
         else:
             k = b.draw(c.seed, wp.to_torch(m.obj_shape), wp.to_torch(self._episode))
+        self.bank_entry = torch.where(new[:, 0], b.file_index[k], getattr(self, "bank_entry", b.file_index[k]))
         palm = torch.tensor(c.base_pos, device=self.device) + torch.as_tensor(PALM_CENTRE, dtype=torch.float32,
                                                                                device=self.device)
         rot = b.wrist_rot[k]
