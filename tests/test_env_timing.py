@@ -1,4 +1,6 @@
 """The timing environment (Section 5.4) over frozen reactive and proactive brains."""
+import math
+
 import pytest
 import torch
 
@@ -204,3 +206,25 @@ def test_step_weights_weigh_the_two_brains_step_rewards():
                     + log["/reward/protime"] + log["/reward/prosteady"])
             assert torch.isclose(rew.mean(), torch.as_tensor(want), atol=1e-6)
         assert float(log["/reward/proactive"]) != 0.0  # the weight is tested on a term that pays
+
+
+def test_the_proactive_brain_decides_at_25_hz_on_17_ms_ticks():
+    """One env, the proactive brain started at once: on the CPU it is called only on ticks where it decides, so
+    its calls are its decisions. Every 40 ms on average: 34 or 51 ms apart (2 or 3 ticks), 25 in the first second
+    (decisions at 0, 51, 85, ... ms: the k-th at the first tick at or after 40 k ms)."""
+    calls, made = [], {}
+
+    def brain(obs):
+        if "env" in made:  # (the env calls it once as it is built, to check its sizes)
+            calls.append(made["env"]._steps_t[0].item())
+        return torch.zeros(obs.shape[0], 17)
+
+    env = made["env"] = TimingEnv(1, still_arm, brain, "cpu", TimingConfig(hand="skeleton", seed=6, rewards=False,
+                                                                           hold_s=5.0, protime_ends_episode=False))
+    env.auto_reset = False
+    for _ in range(59):  # 59 ticks: 1.003 s
+        env.step(torch.tensor([[-1.0, 1.0]]))
+    ticks = torch.tensor(calls)
+    want = torch.tensor([math.ceil(40 * k / 17 - 1e-9) for k in range(25)])
+    assert torch.equal(ticks - ticks[0], want)
+    assert set(torch.diff(ticks).tolist()) == {2, 3}

@@ -178,7 +178,9 @@ class TimingEnv(BatchedVecEnv):
             wp.to_torch(self._pro_act).copy_(pa)
             self._pro_actions.apply(self._pro_act, sim.control.q_target, self._pro_cfg.action_strength_deg)
             wp.to_torch(sim.derived.touch_seen).mul_((~decide)[:, None])  # the latch restarts where a brain decided
-        self.pro_timer = torch.where(decide, torch.zeros_like(self.pro_timer), self.pro_timer) + self.tick
+        # the time past the decision instant carries over (reset to 0 it would decide every third 17 ms tick, 51 ms:
+        # 19.6 Hz, not the 25 Hz the brain was trained at; so it was until session 14)
+        self.pro_timer = torch.where(decide, self.pro_timer - c.proactive_period_s, self.pro_timer) + self.tick
         self.pro_time += self.tick * self.pro_on
         sim.step()
         self._steps_t += 1
