@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Session 14's GPU call after staging call 1: the soft proactive brain trained on the pipeline's recorded hand-overs
-# (train/configs/proactive_bank.json) against the same start on the parametric pipeline throws
-# (proactive_pipeline.json), both from the shipped soft brain (runs/s14/init_shipped_soft.pt, made by
-# tools/checkpoint_from_policy.py), side by side for MINUTES; then each on the held-out bank, every hand-over once,
+# Session 14's GPU call after staging call 1: soft proactive brains trained on the pipeline's recorded hand-overs,
+# side by side for MINUTES (ARMS="name:config:init|none ..."; default: train/configs/proactive_bank.json from the
+# shipped soft brain, runs/s14/init_shipped_soft.pt made by tools/checkpoint_from_policy.py, and
+# proactive_bank_signed.json from scratch with signed actions); then each on the held-out bank, every hand-over once,
 # and in the whole pipeline (1024 throws, shipped reactive brain, 24 cm heuristic); the CUDA tests first (kernels
 # changed since session 7 without a GPU) and issue 9's proactive long run last.
 #   carry [".devpkgs/b", "runs/s14/init_shipped_soft.pt"]; command: bash tools/device_bank.sh MINUTES
@@ -16,12 +16,12 @@ device_install "$OUT/install.txt"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
 python -c "import warp, torch; print(warp.__version__, torch.__version__)" >> "$OUT/gpu.txt" 2>&1
 timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
-init=runs/s14/init_shipped_soft.pt
-ARMS=${ARMS:-"bank:train/configs/proactive_bank.json ctrl:train/configs/proactive_pipeline.json"}
+ARMS=${ARMS:-"bank:train/configs/proactive_bank.json:runs/s14/init_shipped_soft.pt bank_signed:train/configs/proactive_bank_signed.json:none"}
 for arm in $ARMS; do
-  IFS=: read -r name cfg <<< "$arm"
+  IFS=: read -r name cfg init <<< "$arm"
+  if [ "$init" = none ]; then start=(); else start=(--init "$init"); fi
   RUN=$name bash tools/device_train.sh "$minutes" proactive --hand soft --num-envs 4096 --seed 0 --config "$cfg" \
-    --max-iterations 100000 --init $init --curriculum 0,0,0 > "$OUT/dt_$name.txt" 2>&1 &
+    --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
 done
 wait; pack
 held_out='{"handover_bank": "assets/handover/pipeline_shipped_s5.npz", "handover_bank_order": "in_order"}'
