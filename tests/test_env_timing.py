@@ -228,3 +228,25 @@ def test_the_proactive_brain_decides_at_25_hz_on_17_ms_ticks():
     want = torch.tensor([math.ceil(40 * k / 17 - 1e-9) for k in range(25)])
     assert torch.equal(ticks - ticks[0], want)
     assert set(torch.diff(ticks).tolist()) == {2, 3}
+
+
+def test_a_still_arm_stops_when_the_proactive_brain_starts():
+    """arm_in_proactive "still": the arm's angles stop changing on the tick the proactive brain starts; "brain":
+    the reactive brain goes on moving them."""
+    def pushing_arm(obs):
+        return torch.ones(obs.shape[0], 7) * 0.5
+
+    moved = {}
+    for mode in ("brain", "still"):
+        env = TimingEnv(1, pushing_arm, RandomProactive(), "cpu",
+                        TimingConfig(hand="skeleton", seed=6, rewards=False, protime_ends_episode=False, hold_s=5.0,
+                                     arm_in_proactive=mode))
+        env.auto_reset = False
+        for _ in range(3):  # the reactive brain alone
+            env.step(torch.tensor([[1.0, -1.0]]))
+        q0 = env.reactive_env.q.clone()
+        env.step(torch.tensor([[1.0, 1.0]]))  # the proactive brain starts on this tick
+        for _ in range(3):
+            env.step(torch.tensor([[1.0, -1.0]]))
+        moved[mode] = (env.reactive_env.q - q0).abs().max().item()
+    assert moved["still"] == 0.0 and moved["brain"] > 0.01

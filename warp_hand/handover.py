@@ -139,6 +139,8 @@ def main(argv=None) -> int:
     p.add_argument("--proactive", choices=("heuristic", "trained"), default="trained")
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=5)
+    p.add_argument("--arm", choices=("brain", "still"), default="brain",
+                   help="the arm once the proactive brain starts: moved by the reactive brain, or stopped")
     p.add_argument("--record", default=None, metavar="FILE.npz",
                    help="write the hand-overs (the throws whose proactive brain started) for "
                         "ProactiveConfig.handover_bank")
@@ -161,7 +163,8 @@ def main(argv=None) -> int:
         reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
     except PolicyError as exc:
         p.error(str(exc))
-    env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed))
+    env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed,
+                                                                               arm_in_proactive=a.arm))
     m = measure(env, meta)
     print(json.dumps(summarize(m)))
     if a.record:

@@ -77,10 +77,14 @@ class TimingConfig:
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
     after the object touched the palm may still catch it, and a proactive phase started beyond 24 cm ends on
     distance only once the object has come within 24 cm and left."""
+    arm_in_proactive: str = "brain"
+    """What the arm does once the proactive brain has started. "brain" (ours since session 2): the reactive brain
+    goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
+    when the proactive one starts)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": POSITIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
-        "proactive_start": Limit(choices=("now", "distance"))}
+        "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -160,7 +164,8 @@ class TimingEnv(BatchedVecEnv):
         # reactive brain: 3 degrees per tick on the arm, the wrist follows over the tick
         re._observe()  # the reactive brain sees this tick's arm and object
         with torch.no_grad():
-            re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * self.re_on[:, None]
+            arm_on = self.re_on & ~self.pro_on if c.arm_in_proactive == "still" else self.re_on
+            re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * arm_on[:, None]
         q_old = re.q.clone()
         re.q.copy_(torch.minimum(torch.maximum(re.q + re_act * np.radians(re.cfg.action_deg), re.qmin), re.qmax))
         moved = (re.q - q_old).abs()
