@@ -78,8 +78,9 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
         palm, _ = re._palm()
         rel = re.obj_pos - palm
         vrel = re.obj_vel - (palm - palm_before) / env.tick
-        local = (rel[:, None] @ re._wrist_R)[:, 0]
-        vlocal = (vrel[:, None] @ re._wrist_R)[:, 0]
+        R = re._wrist_R.clone()  # the hand's axes of the same instant (the tick below moves the arm)
+        local = (rel[:, None] @ R)[:, 0]
+        vlocal = (vrel[:, None] @ R)[:, 0]
         palm_before = palm
         st = env.sim.state
         state = {"shape": re.shape[:, None].float(), "wrist_rot": wp.to_torch(st.wrist_rot), "rel_pos": rel,
@@ -93,8 +94,8 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["dist_m"][new] = rel.norm(dim=1).cpu().numpy()[new]
             out["rel_speed_m_s"][new] = vrel.norm(dim=1).cpu().numpy()[new]
             out["approach_deg"][new] = torch.rad2deg(torch.acos(into.clamp(-1, 1))).cpu().numpy()[new]
-            out["palm_up"][new] = re._wrist_R[:, 1, 2].cpu().numpy()[new]  # world y of the hand's z axis
-            out["fingers_up"][new] = re._wrist_R[:, 1, 1].cpu().numpy()[new]
+            out["palm_up"][new] = R[:, 1, 2].cpu().numpy()[new]  # world y of the hand's z axis
+            out["fingers_up"][new] = R[:, 1, 1].cpu().numpy()[new]
             out["aim_offset_m"][new] = path_offset(local, vlocal).cpu().numpy()[new]
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
             out["along_palm"][new] = arrival_direction(vlocal.cpu().numpy())[new]
