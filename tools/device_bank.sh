@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Session 14's GPU call after staging call 1: soft proactive brains trained on the pipeline's recorded hand-overs,
-# side by side for MINUTES (ARMS="name:config:init|none ..."; default: train/configs/proactive_bank.json from the
-# shipped soft brain, runs/s14/init_shipped_soft.pt made by tools/checkpoint_from_policy.py, and
-# proactive_bank_signed.json from scratch with signed actions); then each on the held-out bank, every hand-over once,
+# side by side for MINUTES (ARMS="name:config:init|none ..."; default: train/configs/proactive_bank_lr1e4.json against
+# the parametric pipeline throws, proactive_pipeline_lr1e4.json, both at learning rate 1e-4 from the shipped soft
+# brain, runs/s14/init_shipped_soft.pt made by tools/checkpoint_from_policy.py: at Table 6.1's 5e-4 the CPU runs from
+# it fell within 30 iterations); then each on the held-out bank, every hand-over once,
 # and in the whole pipeline (1024 throws, shipped reactive brain, 24 cm heuristic); the CUDA tests first (kernels
 # changed since session 7 without a GPU) and issue 9's proactive long run last.
 #   carry [".devpkgs/b", "runs/s14/init_shipped_soft.pt"]; command: bash tools/device_bank.sh MINUTES
@@ -16,7 +17,7 @@ device_install "$OUT/install.txt"
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
 python -c "import warp, torch; print(warp.__version__, torch.__version__)" >> "$OUT/gpu.txt" 2>&1
 timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1; tail -n 1 "$OUT/test_cuda.txt"; pack
-ARMS=${ARMS:-"bank:train/configs/proactive_bank.json:runs/s14/init_shipped_soft.pt bank_signed:train/configs/proactive_bank_signed.json:none"}
+ARMS=${ARMS:-"bank:train/configs/proactive_bank_lr1e4.json:runs/s14/init_shipped_soft.pt ctrl:train/configs/proactive_pipeline_lr1e4.json:runs/s14/init_shipped_soft.pt"}
 for arm in $ARMS; do
   IFS=: read -r name cfg init <<< "$arm"
   if [ "$init" = none ]; then start=(); else start=(--init "$init"); fi
