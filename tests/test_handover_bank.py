@@ -156,3 +156,26 @@ def test_in_order_replays_every_entry_once_with_its_shape(tmp_path):
     sizes = np.stack([s.size for s in env.model.objects.shapes])[shapes]
     assert np.allclose(env.model.obj_size.numpy(), sizes)
     assert np.allclose(env.model.obj_mass.numpy(), [env.model.objects.shapes[s].mass for s in shapes])
+
+
+def test_with_a_still_arm_the_bank_keeps_the_objects_own_velocity():
+    """A moving arm: the recorded velocity is the object's relative to the palm (its norm the measured rel_speed);
+    with arm_in_proactive "still" the palm stops as the proactive brain starts, and the bank keeps the object's own
+    velocity, which differs from the relative one by the palm's speed."""
+    def pushing_arm(obs):
+        return torch.ones(obs.shape[0], 7) * 0.5
+
+    gaps = {}
+    for mode in ("brain", "still"):
+        env = TimingEnv(4, pushing_arm, still(17), "cpu", TimingConfig(hand="skeleton", seed=3,
+                                                                         arm_in_proactive=mode))
+        ticks = []
+
+        def meta(obs):  # the arm from the first tick, the proactive brain from the fifth, while the arm moves
+            ticks.append(1)
+            return torch.tensor([[1.0, 1.0 if len(ticks) >= 5 else -1.0]]).repeat(obs.shape[0], 1)
+
+        m = measure(env, meta)
+        ok = ~np.isnan(m["dist_m"])
+        gaps[mode] = np.abs(np.linalg.norm(m["bank_rel_vel"][ok], axis=1) - m["rel_speed_m_s"][ok])
+    assert gaps["brain"].max() < 1e-5 and gaps["still"].max() > 0.05

@@ -68,6 +68,9 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     for k, size in BANK.items():
         out[f"bank_{k}"] = np.full((n, size), np.nan)
     started = torch.zeros(n, dtype=torch.bool, device=env.device)
+    # a bank's object velocity is the one the hand meets: relative to the moving palm, or, where the arm stops when the
+    # proactive brain starts (arm_in_proactive "still"), the object's own
+    still = env.cfg.arm_in_proactive == "still"
     ended = torch.zeros(n, dtype=torch.bool, device=env.device)
     obs = env.get_observations()["policy"]
     env._sync_object_to_reactive()
@@ -84,7 +87,8 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
         palm_before = palm
         st = env.sim.state
         state = {"shape": re.shape[:, None].float(), "wrist_rot": wp.to_torch(st.wrist_rot), "rel_pos": rel,
-                 "rel_vel": vrel, "obj_rot": wp.to_torch(st.obj_rot), "obj_omega": wp.to_torch(st.obj_omega)}
+                 "rel_vel": re.obj_vel if still else vrel, "obj_rot": wp.to_torch(st.obj_rot),
+                 "obj_omega": wp.to_torch(st.obj_omega)}
         state = {k: v.detach().cpu().numpy().copy() for k, v in state.items()}  # before the tick moves them
         obs, _, done, _ = env.step(meta(obs))
         obs = obs["policy"]

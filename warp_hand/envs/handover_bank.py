@@ -4,7 +4,8 @@ environment's throws (ProactiveConfig.handover_bank).
 The proactive environment's own throws are a parametric guess at what the pipeline hands over (speed, cone,
 disc, the hand's tilt); `warp-hand handover --record FILE` writes what it did hand over, per throw: the
 object's shape, the wrist's world rotation, the object's position and velocity relative to the palm centre
-(the velocity minus the palm's over the last arm tick), its rotation and angular velocity, all in world axes,
+(the velocity minus the palm's over the last arm tick; the object's own where the arm stops when the proactive
+brain starts, `--arm still`), its rotation and angular velocity, all in world axes,
 and whether the pipeline held it. A ProactiveEnv with a bank sets each new episode's hand and object from a
 draw among the bank's entries of the shape its curriculum chose, with the palm centre where its own throws
 put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving; holding it
