@@ -311,3 +311,34 @@ def test_max_noise_std_caps_the_exploration_noise_of_an_init_run(trained, tmp_pa
         bad = tmp_path / "bad.json"
         bad.write_text(json.dumps({"max_noise_std": -1.0}))
         load_overrides(default_config("proactive"), str(bad))
+
+
+def test_an_exported_policy_becomes_an_init_checkpoint(trained, tmp_path):
+    """tools/checkpoint_from_policy.py: the exported policy's actor (normalizer and MLP) comes back as the
+    checkpoint's actor, the std as given, the critic the donor's; training then starts from it."""
+    import importlib.util
+    from pathlib import Path
+
+    tool = Path(__file__).parents[1] / "tools" / "checkpoint_from_policy.py"
+    spec = importlib.util.spec_from_file_location("cfp", tool)
+    cfp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cfp)
+    root, _ = trained
+    run = root / "proactive"
+    ckpt = cfp.convert(str(run / "policy.pt"), str(run / "latest.pt"), 0.2)
+    final = torch.load(str(run / "latest.pt"), weights_only=False)  # the networks the policy was exported from
+    for k, v in final["actor_state_dict"].items():
+        if k == "distribution.std_param":
+            assert torch.equal(ckpt["actor_state_dict"][k], torch.full_like(v, 0.2))
+        else:
+            assert torch.equal(ckpt["actor_state_dict"][k], v), k
+    assert all(torch.equal(ckpt["critic_state_dict"][k], v) for k, v in final["critic_state_dict"].items())
+    out = tmp_path / "init.pt"
+    assert cfp.main([str(run / "policy.pt"), "--donor", str(run / "latest.pt"), "--out", str(out)]) == 0
+    summary = train("proactive", str(tmp_path / "next"), num_envs=2, max_iterations=1, hand="skeleton", init=str(out),
+                    curriculum_starts=(0, 0, 0), progress=False)
+    assert summary["iterations"] == 1
+    with pytest.raises(SystemExit) as e:  # a policy of another learner: a clear error, exit 2
+        cfp.main([str(root / "reactive" / "policy.pt"), "--donor", str(run / "latest.pt"),
+                  "--out", str(tmp_path / "r")])
+    assert e.value.code == 2 and not (tmp_path / "r").exists()
