@@ -8,6 +8,15 @@ device_install() {
   bash .devpkgs/b/install.sh > "$1" 2>&1
   python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$1" 2>&1
 }
+# `device_setup`: the install, the card and versions ($OUT/gpu.txt) and the CUDA tests ($OUT/test_cuda.txt, their last
+# line printed)
+device_setup() {
+  device_install "$OUT/install.txt"
+  nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
+  python -c "import warp, torch; print(warp.__version__, torch.__version__)" >> "$OUT/gpu.txt" 2>&1
+  timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1
+  tail -n 1 "$OUT/test_cuda.txt"
+}
 # `pipeline_handover NAME [HAND]`: the proactive brain NAME ("shipped": the shipped soft one, or the run /tmp/runs/NAME)
 # on hand HAND (default soft) in the whole pipeline (the reactive brain $REACTIVE.pt/.json, default the shipped one;
 # 24 cm heuristic meta brain, 1024 throws, `python -m warp_hand.handover`) into $OUT/handover_NAME.json
