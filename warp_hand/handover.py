@@ -23,7 +23,7 @@ the palm centre; warp_hand.envs.handover_bank), for the proactive environment to
 (ProactiveConfig.handover_bank).
 
     warp-hand handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic] [--device D]
-                       [--record FILE.npz]
+                       [--arm brain|still] [--record FILE.npz]
     (also python -m warp_hand.handover)
 """
 from __future__ import annotations

@@ -8,8 +8,10 @@ object's shape, the wrist's world rotation, the object's position and velocity r
 brain starts, `--arm still`), its rotation and angular velocity, all in world axes,
 and whether the pipeline held it. A ProactiveEnv with a bank sets each new episode's hand and object from a
 draw among the bank's entries of the shape its curriculum chose, with the palm centre where its own throws
-put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving; holding it
-still there changed the held rate within the noise, TRAINING.md) and the fingers start open and at rest.
+put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving), the fingers and
+the soft layer start open and at rest, and the decisions fall every 40 ms from the start (the pipeline's on its
+17 ms ticks). The held rate of a replay is near the pipeline's, but throw by throw the two agree little
+(TRAINING.md, "Open problems").
 
 File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1) and `version` (FORMAT).
 """
@@ -97,7 +99,6 @@ class HandoverBank:
         t = lambda k: torch.as_tensor(data[k][order], dtype=torch.float32, device=device)  # noqa: E731
         self.wrist_rot, self.rel_pos, self.rel_vel = t("wrist_rot"), t("rel_pos"), t("rel_vel")
         self.obj_rot, self.obj_omega = t("obj_rot"), t("obj_omega")
-        self.held = torch.as_tensor(data["held"][order].astype(bool), device=device)
         self.shape = torch.as_tensor(data["shape"][order], dtype=torch.int64, device=device)
         self.held_in_file = torch.as_tensor(data["held"].astype(bool), device=device)  # in the file's order
         self.file_index = torch.as_tensor(order, dtype=torch.int64, device=device)  # sorted position -> file's
