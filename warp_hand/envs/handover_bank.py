@@ -10,8 +10,8 @@ and whether the pipeline held it. A ProactiveEnv with a bank sets each new episo
 draw among the bank's entries of the shape its curriculum chose, with the palm centre where its own throws
 put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving), the fingers and
 the soft layer start open and at rest, and the decisions fall every 40 ms from the start (the pipeline's on its
-17 ms ticks). The held rate of a replay is near the pipeline's, but throw by throw the two agree little
-(TRAINING.md, "Open problems").
+17 ms ticks). With the shipped brains a replay held twice what the pipeline did (4.7 against 2.2% of 510), and
+throw by throw the two agreed no better than chance (TRAINING.md, "Open problems").
 
 File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1) and `version` (FORMAT).
 """
