@@ -116,6 +116,7 @@ def by_fingers_up(up: np.ndarray, held: np.ndarray) -> dict:
 
 def main(argv=None) -> int:
     from warp_hand.asset_files import HAND_KINDS
+    from warp_hand.output_dir import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--hand", default="soft", choices=HAND_KINDS)
@@ -135,8 +136,7 @@ def main(argv=None) -> int:
                hand=a.hand, envs=a.envs, seed=a.seed)
     print(json.dumps(res))
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(res, f, indent=1)
+        write_text_atomic(a.json, json.dumps(res, indent=1))  # through a rename: never half a file
     return 0
 
 

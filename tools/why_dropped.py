@@ -26,6 +26,7 @@ from scripted_grasp import by_fingers_up  # tools/ (the script's folder is on th
 
 from warp_hand.asset_files import HAND_KINDS
 from warp_hand.handover import arrival_direction
+from warp_hand.output_dir import write_text_atomic
 
 wp.config.log_level = wp.LOG_WARNING  # no banner or module-load lines on stdout
 
@@ -131,8 +132,7 @@ def main(argv=None) -> int:
         res[key] = {sd or "did not leave": float((side[fate == f] == sd).mean()) for sd in sorted(set(side[fate == f]))}
     print(json.dumps(res, indent=1))
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(res, f, indent=1)
+        write_text_atomic(a.json, json.dumps(res, indent=1))  # through a rename: never half a file
     return 0
 
 
