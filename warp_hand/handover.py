@@ -89,7 +89,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
         state = {"shape": re.shape[:, None].float(), "wrist_rot": wp.to_torch(st.wrist_rot), "rel_pos": rel,
                  "rel_vel": re.obj_vel if still else vrel, "obj_rot": wp.to_torch(st.obj_rot),
                  "obj_omega": wp.to_torch(st.obj_omega)}
-        state = {k: v.detach().cpu().numpy().copy() for k, v in state.items()}  # before the tick moves them
+        state = {k: v.clone() for k, v in state.items()}  # before the tick moves them (the Warp arrays in place)
         obs, _, done, _ = env.step(meta(obs))
         obs = obs["policy"]
         new = (env.pro_on & ~started).cpu().numpy()
@@ -104,7 +104,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["in_front"][new] = (local[:, 2] > 0).cpu().numpy()[new]
             out["along_palm"][new] = arrival_direction(vlocal.cpu().numpy())[new]
             for k, v in state.items():
-                out[f"bank_{k}"][new] = v[new]
+                out[f"bank_{k}"][new] = v.cpu().numpy()[new]
         started |= env.pro_on
         finished = done.bool() & ~ended
         out["held"][finished.cpu().numpy()] = env.last_flags["held_at_end"][finished].cpu().numpy()

@@ -334,11 +334,10 @@ class ProactiveEnv(BatchedVecEnv):
         else:
             k = b.draw(c.seed, wp.to_torch(m.obj_shape), wp.to_torch(self._episode))
         self.bank_entry = torch.where(new[:, 0], b.file_index[k], getattr(self, "bank_entry", b.file_index[k]))
-        palm = torch.tensor(c.base_pos, device=self.device) + torch.as_tensor(PALM_CENTRE, dtype=torch.float32,
-                                                                               device=self.device)
+        centre = torch.as_tensor(PALM_CENTRE, dtype=torch.float32, device=self.device)
+        palm = torch.tensor(c.base_pos, device=self.device) + centre
         rot = b.wrist_rot[k]
-        wrist = palm - (quat_matrix(rot) @ torch.as_tensor(PALM_CENTRE, dtype=torch.float32,
-                                                           device=self.device)[:, None])[..., 0]
+        wrist = palm - (quat_matrix(rot) @ centre[:, None])[..., 0]
         for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], palm + b.rel_pos[k]),
                            (self._obj[1], b.obj_rot[k]), (self._obj[2], b.rel_vel[k]), (self._obj[3], b.obj_omega[k])):
             t = wp.to_torch(out)
