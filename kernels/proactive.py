@@ -107,6 +107,7 @@ def proactive_rewards(
     obj_pos: wp.array(dtype=wp.vec3),
     touch_count: wp.array2d(dtype=int),
     step_count: wp.array(dtype=int),
+    near: wp.array(dtype=int),
     terms_out: wp.array2d(dtype=float),
     reward_out: wp.array(dtype=float),
     terminated_out: wp.array(dtype=int),
@@ -119,8 +120,10 @@ def proactive_rewards(
     "e^(3 norm - 1)"; its reactive rewards and the stated range 0..1 give this as the intent.
     r_thumb = (active inside-of-thumb - 2) / 2; r_outside = active outside / 7.
     r_distance = -drop_penalty (the thesis: 1) and termination when the object is more than
-    max_distance from the palm centre; r_steady = +1 if an inside sensor is active at the episode's last step, else -1
-    (the step where step_count reaches max_steps is a time-out, reported apart)."""
+    max_distance from the palm centre after it has been within it (near[e], set here and at the reset: a throw
+    that starts farther away is not dropped before it arrives); r_steady = +1 if an inside sensor is active at
+    the episode's last step, else -1 (the step where step_count reaches max_steps is a time-out, reported
+    apart)."""
     e = wp.tid()
     n_in = touch_count[e, 0] + touch_count[e, 1]
     n_thumb = touch_count[e, 1]
@@ -133,7 +136,9 @@ def proactive_rewards(
     dist = wp.length(obj_pos[e] - palm)
     r_dist = float(0.0)
     term = int(0)
-    if dist > max_distance:
+    if dist <= max_distance:
+        near[e] = 1
+    elif near[e] == 1:
         r_dist = -drop_penalty
         term = 1
     r_steady = float(0.0)

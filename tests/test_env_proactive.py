@@ -128,7 +128,7 @@ def test_step_reward_terms_from_sensor_counts():
         wp.launch(proactive_rewards, dim=n,
                   inputs=[wp.vec3(*PALM_CENTRE), 0.24, 25, 4.0, 0.7, 0.3, -1.0, wp.zeros(n, dtype=wp.vec3),
                           wp.array(np.tile([0, 0, 0, 1.0], (n, 1)), dtype=wp.quat), wp.array(obj_pos, dtype=wp.vec3),
-                          wp.array(counts), wp.array(np.full(n, 3), dtype=int)],
+                          wp.array(counts), wp.array(np.full(n, 3), dtype=int), wp.ones(n, dtype=int)],
                   outputs=outs, device="cpu")
 
     launch(np.zeros((n, 3)))
@@ -142,6 +142,38 @@ def test_step_reward_terms_from_sensor_counts():
     assert np.allclose(outs[1].numpy(), 0.7 * terms[:, 0] + 0.3 * terms[:, 1] - terms[:, 2])
     launch(np.tile([0.0, 0.5, 0.0], (n, 1)))  # 50 cm from the wrist: dropped
     assert np.all(outs[0].numpy()[:, 3] == -4.0) and np.all(outs[2].numpy() == 1)
+
+
+def test_an_object_farther_than_max_distance_is_dropped_only_after_it_came_within_it():
+    """The drop rule's memory (near): 50 cm away before the object ever came within 24 cm is no drop; within 24 cm
+    sets near; 50 cm after that is a drop (r_distance -4, terminated)."""
+    import warp as wp
+    from warp_hand.kernels.proactive import proactive_rewards
+
+    near = wp.zeros(1, dtype=int)
+    outs = [wp.zeros((1, 5), dtype=float), wp.zeros(1, dtype=float), wp.zeros(1, dtype=int), wp.zeros(1, dtype=int),
+            wp.zeros(1, dtype=int)]
+
+    def launch(y):
+        wp.launch(proactive_rewards, dim=1,
+                  inputs=[wp.vec3(0.0, 0.0, 0.0), 0.24, 25, 4.0, 0.7, 0.3, -1.0, wp.zeros(1, dtype=wp.vec3),
+                          wp.array([[0, 0, 0, 1.0]], dtype=wp.quat), wp.array([[0.0, y, 0.0]], dtype=wp.vec3),
+                          wp.zeros((1, 3), dtype=int), wp.array([3], dtype=int), near],
+                  outputs=outs, device="cpu")
+        return outs[0].numpy()[0, 3], outs[2].numpy()[0], near.numpy()[0]
+
+    assert launch(0.5) == (0.0, 0, 0)  # on its way in
+    assert launch(0.1) == (0.0, 0, 1)  # arrived
+    assert launch(0.5) == (-4.0, 1, 1)  # left again: dropped
+
+
+def test_throws_from_beyond_max_distance_are_not_ended_on_their_way_in():
+    """distance 50 cm, max_distance 24 cm: after the first decision (40 ms at 5 m/s, 30 cm away) no env has ended;
+    (before session 15 every one was ended as dropped at its first step)."""
+    env = make(n=8, hand="skeleton", distance=(0.5, 0.5), speed=(5.0, 5.0))
+    _, _, dones, _ = env.step(torch.zeros(8, 17))
+    assert not dones.any()
+    assert not env.last_flags["dropped"].any()
 
 
 def test_curriculum_shapes_and_resets_only_of_finished_envs():

@@ -34,3 +34,21 @@ def test_shipped_policy_runs_in_its_environment(name):
         assert res["success"] > 0.35, res
     if name == "proactive_soft":  # TRAINING.md: 13.5% held on 512 of its fast throws; the random brain: 1.2% of 256
         assert res["success"] > 0.04, res
+
+
+def test_heuristic_meta_starts_at_the_far_end_of_the_proactive_brains_training_distances(tmp_path):
+    """load_brains: the heuristic meta brain starts the proactive brain at the thesis's 24 cm for the shipped brain
+    (trained from 16-24 cm), at 65 cm for a brain whose training env threw from 50-65 cm, and where it is told."""
+    import shutil
+
+    from warp_hand.policies import load_brains
+
+    assert load_brains(None, "soft", "trained", "heuristic")[2].start_distance == 0.24
+    for name in ("reactive", "proactive_soft"):
+        shutil.copy(shipped_dir() / f"{name}.pt", tmp_path / f"{name}.pt")
+        meta = json.loads((shipped_dir() / f"{name}.json").read_text())
+        if name == "proactive_soft":
+            meta["ppo"]["env"]["distance"] = [0.5, 0.65]
+        (tmp_path / f"{name}.json").write_text(json.dumps(meta))
+    assert load_brains(tmp_path, "soft", "trained", "heuristic")[2].start_distance == 0.65
+    assert load_brains(tmp_path, "soft", "trained", "heuristic", start_distance=0.3)[2].start_distance == 0.3

@@ -146,12 +146,18 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=5)
     p.add_argument("--arm", choices=("brain", "still"), default="brain",
                    help="the arm once the proactive brain starts: moved by the reactive brain, or stopped")
+    p.add_argument("--start-distance", type=float, default=None, metavar="M",
+                   help="the heuristic meta brain starts the proactive brain at this object-palm distance [m] "
+                        "(default: the far end of the distances the proactive brain was trained from, 0.24 for "
+                        "the shipped ones)")
     p.add_argument("--record", default=None, metavar="FILE.npz",
                    help="write the hand-overs (the throws whose proactive brain started) for "
                         "ProactiveConfig.handover_bank")
     a = p.parse_args(argv)
     if a.throws < 1:
         p.error(f"--throws must be at least 1, not {a.throws}")
+    if a.start_distance is not None and not 0.05 <= a.start_distance <= 2.0:
+        p.error(f"--start-distance must be within 0.05 to 2 m, not {a.start_distance}")
     from .cli import _device_ok
     from .policies import PolicyError
 
@@ -165,7 +171,7 @@ def main(argv=None) -> int:
         if err:
             p.error(f"--record: {err}")
     try:
-        reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
+        reactive, proactive, meta = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed, a.start_distance)
     except PolicyError as exc:
         p.error(str(exc))
     env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed,

@@ -39,8 +39,11 @@ def has_policy(folder: str | Path | None, name: str) -> bool:
     return _path(folder, name).is_file()
 
 
-def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
-    """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'."""
+def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0, start_distance: float | None = None):
+    """(reactive, proactive, meta) callables obs -> actions. proactive/meta are 'trained' or 'heuristic'. The
+    heuristic meta brain starts the proactive brain at start_distance [m]; None: at the far end of the start
+    distances the trained proactive brain was trained from (its policy.json's env "distance"; the thesis's 24 cm
+    for a brain trained on the default 16-24 cm, a bank or the random brain)."""
     from .envs.proactive import ProactiveEnv
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
@@ -58,7 +61,9 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0):
         if meta == "trained":
             timing = load_policy(str(policy_file(folder, "timing")), 12, 2, "timing")
         else:
-            timing = MetaHeuristic()
+            if start_distance is None:
+                start_distance = float(getattr(pro, "env_overrides", {}).get("distance", (0.16, 0.24))[1])
+            timing = MetaHeuristic(start_distance)
     except CheckpointError as exc:
         raise PolicyError(str(exc)) from None
     return reactive, pro, timing

@@ -54,7 +54,9 @@ class ProactiveConfig:
     episode_s: float = 1.0
     """Episode length [s]: the object arrives within 0.25 s; the rest tests the hold (r_steady at the end)."""
     distance: tuple[float, float] = (0.16, 0.24)
-    """Start distance of the object from the palm centre [m]."""
+    """Start distance of the object from the palm centre [m]. Beyond max_distance is allowed (session 15: a start
+    further off gives the brain decisions before the fast pipeline arrivals land): the drop rule waits until the
+    object has come within max_distance."""
     speed: tuple[float, float] = (1.0, 2.0)
     """Throw speed [m/s] (our choice: the thesis does not give one; slower than the reactive 2 m/s since the
     object starts only 16-24 cm away, like the last 0.1 s of a 2-3 m throw after the hand has met it)."""
@@ -110,6 +112,8 @@ class ProactiveConfig:
     mean says (std 0.1: about 5 degrees, 120 over an episode; the rollouts at std 0.1 of a brain that holds 73% of
     the spheres with its mean action held none, TRAINING.md); signed, the noise is a random walk about the mean."""
     max_distance: float = 0.24
+    """The object is dropped (r_distance, the episode ends) once it is more than this from the palm centre [m]
+    after it has been within it."""
     drop_penalty: float = 4.0
     """r_distance when the object leaves max_distance (thesis: 1). With 1, throwing the object away is
     cheaper than holding it without the thumb: r_thumb pays 0.3 * -1 per decision while fewer than 2 thumb
@@ -212,6 +216,7 @@ class ProactiveEnv(BatchedVecEnv):
         self._done = wp.ones(n, dtype=int, device=d)
         self._bad = wp.zeros(n, dtype=int, device=d)
         self._steps = wp.zeros(n, dtype=int, device=d)
+        self._near = wp.zeros(n, dtype=int, device=d)  # the object has been within max_distance this episode
         self._episode = wp.zeros(n, dtype=int, device=d)
         self._mask = wp.zeros(n, dtype=int, device=d)
         self._reset_q = wp.zeros((n, m.num_links), dtype=float, device=d)
@@ -267,7 +272,7 @@ class ProactiveEnv(BatchedVecEnv):
         s, dv = self.sim.state, self.sim.derived
         wp.launch(proactive_rewards, dim=self.num_envs,
                   inputs=[wp.vec3(*PALM_CENTRE), c.max_distance, self.max_episode_length, c.drop_penalty, *c.weights,
-                          s.wrist_pos, s.wrist_rot, s.obj_pos, dv.touch_count, self._steps],
+                          s.wrist_pos, s.wrist_rot, s.obj_pos, dv.touch_count, self._steps, self._near],
                   outputs=[self._terms, self._reward, self._terminated, self._time_out, self._held], device=m.device)
         bad = self._check_finite()
         terms = torch.nan_to_num(wp.to_torch(self._terms), nan=0.0, posinf=0.0, neginf=0.0)
@@ -313,7 +318,12 @@ class ProactiveEnv(BatchedVecEnv):
         if self.bank is not None:
             self._from_bank()
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
-        self._steps_t.mul_(1 - wp.to_torch(self._mask))
+        new = wp.to_torch(self._mask).bool()
+        self._steps_t.mul_(~new)
+        palm = torch.tensor(c.base_pos, device=self.device) + torch.as_tensor(PALM_CENTRE, device=self.device)
+        near = (wp.to_torch(self._obj[0]) - palm).norm(dim=1) <= c.max_distance
+        t = wp.to_torch(self._near)
+        t.copy_(torch.where(new, near.to(t.dtype), t))
 
     def _from_bank(self) -> None:
         """The hand's rotation and the object's state of the new episodes from bank entries of their shapes (the

@@ -238,7 +238,8 @@ class TimingEnv(BatchedVecEnv):
         s, dv, pc = self.sim.state, self.sim.derived, self._pro_cfg
         wp.launch(proactive_rewards, dim=self.num_envs,
                   inputs=[wp.vec3(*PALM_CENTRE), 1e9, 1 << 30, pc.drop_penalty, *pc.weights, s.wrist_pos, s.wrist_rot,
-                          s.obj_pos, dv.touch_count, wp.zeros(self.num_envs, dtype=int, device=self.model.device)],
+                          s.obj_pos, dv.touch_count, wp.zeros(self.num_envs, dtype=int, device=self.model.device),
+                          wp.ones(self.num_envs, dtype=int, device=self.model.device)],
                   outputs=self._pro_terms, device=self.model.device)
         return wp.to_torch(self._pro_terms[0])
 

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Session 15's GPU calls after staging call 1, in stages (STAGES, default "setup bench longrun profile"):
+#   setup    the install, the card and versions, tests/test_cuda.py (kernels changed since session 7 without a GPU)
+#   bench    `warp-hand bench --soft` at 1024-16384 envs and the skeleton at 8192 (issue 8: re-measured after
+#            session 7's three soft-kernel changes)
+#   longrun  issue 9's 10,000 episodes in each environment (the proactive one with its energy sampled)
+#   profile  issue 8's open gap: tools/profile_rollout.py at 8192 envs untrained and with a trained checkpoint's
+#            networks ($INIT, its config $CFG), then `warp-hand train` itself for 20 iterations from it
+#   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
+#            default: the shipped soft brain, runs/s14/init_shipped_soft.pt, trained on at learning rate 1e-4 on the
+#            pipeline throws from 50-65 cm, proactive_pipeline_far_lr1e4.json, against the same from 16-24 cm), then
+#            each evaluated on 1024 new throws of its distribution (seed 1) and in the whole pipeline (the heuristic
+#            meta brain starts it at the far end of its training distances)
+#   carry [".devpkgs/b", "runs/s12_signed_all_s0/latest.pt", "runs/s14/init_shipped_soft.pt"];
+#   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
+# Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
+set -uo pipefail
+FINAL=${OUT:-/tmp/out}
+export OUT=/tmp/res; mkdir -p $OUT
+pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
+source tools/device_env.sh
+INIT=${INIT:-runs/s12_signed_all_s0/latest.pt}
+CFG=${CFG:-train/configs/proactive_palm_up_signed.json}
+wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
+for stage in ${STAGES:-setup bench longrun profile}; do
+  case $stage in
+  setup)
+    device_setup ;;
+  bench)
+    python -c "
+import warp as wp, time
+wp.init(); n = 1 << 28; a = wp.zeros(n, dtype=wp.float32, device='cuda'); b = wp.empty_like(a)
+for _ in range(3): wp.copy(b, a)
+wp.synchronize(); t = time.perf_counter()
+for _ in range(20): wp.copy(b, a)
+wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) / 1e9)" > "$OUT/copy_bw.txt" 2>&1
+    tail -n 1 "$OUT/copy_bw.txt"
+    timeout 150 wh bench --device cuda --soft --envs 1024,4096,8192,16384 --json "$OUT/bench_soft.json" \
+      > "$OUT/bench_soft.txt" 2>&1; grep -v '^Warp\|^Module' "$OUT/bench_soft.txt" | tail -8
+    timeout 60 wh bench --device cuda --envs 8192 --json "$OUT/bench_skeleton.json" > "$OUT/bench_skeleton.txt" 2>&1
+    grep -v '^Warp\|^Module' "$OUT/bench_skeleton.txt" | tail -3 ;;
+  longrun)
+    timeout 120 wh longrun --device cuda --num-envs 4096 --json "$OUT/longrun.json" --no-progress \
+      > "$OUT/longrun.txt" 2>&1; tail -n 5 "$OUT/longrun.txt" ;;
+  profile)
+    for name in untrained trained; do
+      if [ $name = trained ]; then start=(--init "$INIT"); else start=(); fi
+      timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" "${start[@]}" \
+        --json "$OUT/profile_8192_$name.json" > "$OUT/profile_8192_$name.txt" 2>&1
+      echo "$name: $(head -1 "$OUT/profile_8192_$name.txt")"; pack
+    done
+    timeout 150 wh train proactive --device cuda --hand soft --num-envs 8192 --max-iterations 20 --init "$INIT" \
+      --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
+    grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
+  train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
+    for arm in ${ARMS:-far:train/configs/proactive_pipeline_far_lr1e4.json:runs/s14/init_shipped_soft.pt ctrl:train/configs/proactive_pipeline_lr1e4.json:runs/s14/init_shipped_soft.pt}; do
+      IFS=: read -r name cfg init <<< "$arm"
+      if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt); else start=(--init "$init"); fi
+      RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs 4096 --seed 0 \
+        --config "$cfg" --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
+    done
+    wait; pack
+    for arm in ${ARMS:-far ctrl}; do
+      name=${arm%%:*}; tail -n 3 "$OUT/dt_$name.txt"
+      timeout 100 python -m warp_hand.train.evaluate proactive /tmp/runs/$name/policy.pt --device cuda --episodes 1024 \
+        --num-envs 1024 --seed 1 --hand soft > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
+      echo "eval $name: $(head -c 300 "$OUT/eval_$name.json")"
+      pipeline_handover $name soft; pack
+    done ;;
+  esac
+  pack
+done
