@@ -72,10 +72,13 @@ def run_catch_cmd(a) -> int:
         from .policies import has_policy
 
         a.meta = "trained" if has_policy(a.policies, "timing") else "heuristic"
-        if a.meta == "heuristic":
-            print("catch: no timing brain (timing.pt) in the policies, so the heuristic meta brain starts the "
-                  "proactive brain at 24 cm (--meta heuristic); see TRAINING.md")
+        auto_heuristic = a.meta == "heuristic"
+    else:
+        auto_heuristic = False
     brains = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
+    if auto_heuristic:
+        print("catch: no timing brain (timing.pt) in the policies, so the heuristic meta brain starts the proactive "
+              f"brain at {brains[2].start_distance * 100:.0f} cm (--meta heuristic); see TRAINING.md")
     batch = a.throws > 1
     videos = 0 if a.no_video else (min(a.videos, a.throws) if batch else 1)
     record = max(videos, 1)
