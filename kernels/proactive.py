@@ -38,6 +38,8 @@ def proactive_observe(
     obs_dim: int,
     wrist_pos: wp.array(dtype=wp.vec3),
     wrist_rot: wp.array(dtype=wp.quat),
+    wrist_vel: wp.array(dtype=wp.vec3),
+    wrist_omega: wp.array(dtype=wp.vec3),
     body_pos: wp.array2d(dtype=wp.vec3),
     body_rot: wp.array2d(dtype=wp.quat),
     body_vel: wp.array2d(dtype=wp.vec3),
@@ -50,11 +52,16 @@ def proactive_observe(
     obj_omega: wp.array(dtype=wp.vec3),
     obs_out: wp.array2d(dtype=float),
 ):
-    """The observations of Section 5.3, in the wrist frame [m, m/s, rad/s], one row per env."""
+    """The observations of Section 5.3, in the wrist frame [m, m/s, rad/s], one row per env. Velocities are
+    relative to the wrist's frame (its own motion taken out: v - (v_w + w_w x (p - p_w)), w - w_w): the same
+    numbers where the wrist stands still, as in the proactive environment, and where the arm carries the hand
+    (the whole pipeline) the motion the fingers and the object make relative to the hand, not the arm's."""
     e = wp.tid()
     wq = wrist_rot[e]
     wi = wp.quat_inverse(wq)
     wpos = wrist_pos[e]
+    wv = wrist_vel[e]
+    ww = wrist_omega[e]
     k = int(0)
     for j in range(4):
         obs_out[e, k + j] = wq[j]
@@ -62,8 +69,8 @@ def proactive_observe(
     for b in range(num_bones):
         p = wp.quat_rotate(wi, body_pos[e, b] - wpos)
         r = wi * body_rot[e, b]
-        v = wp.quat_rotate(wi, body_vel[e, b])
-        w = wp.quat_rotate(wi, body_omega[e, b])
+        v = wp.quat_rotate(wi, body_vel[e, b] - wv - wp.cross(ww, body_pos[e, b] - wpos))
+        w = wp.quat_rotate(wi, body_omega[e, b] - ww)
         for j in range(3):
             obs_out[e, k + j] = p[j]
             obs_out[e, k + 7 + j] = v[j]
@@ -76,8 +83,8 @@ def proactive_observe(
     k += num_sensors
     palm = wpos + wp.quat_rotate(wq, palm_centre)
     d = wp.quat_rotate(wi, obj_pos[e] - palm)
-    ov = wp.quat_rotate(wi, obj_vel[e])
-    ow = wp.quat_rotate(wi, obj_omega[e])
+    ov = wp.quat_rotate(wi, obj_vel[e] - wv - wp.cross(ww, obj_pos[e] - wpos))
+    ow = wp.quat_rotate(wi, obj_omega[e] - ww)
     oq = wi * obj_rot[e]
     for j in range(3):
         obs_out[e, k + j] = d[j]

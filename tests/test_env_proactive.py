@@ -351,3 +351,38 @@ def test_touch_latch_observes_contacts_between_decisions():
     env.sim.derived.touch_seen.fill_(1.0)
     env.reset()
     assert float(env.get_observations()["policy"][:, k:k + m.num_sensors].sum()) == 0.0
+
+
+def test_observed_velocities_are_relative_to_the_moving_wrist():
+    """proactive_observe takes the wrist's own motion out of the bone and object velocities: a bone and an object
+    carried rigidly by a wrist that moves (1, 0, 0.5) m/s and turns at 2 rad/s about a tilted axis read zero velocity
+    and zero angular velocity; motion on top of that reads as itself in the wrist frame. (Before session 15 the
+    world velocities were observed: a brain trained with a still wrist saw the arm's 2-3 m/s in the pipeline.)"""
+    import warp as wp
+    from warp_hand.kernels.proactive import proactive_observe
+
+    q = np.array([math.sin(0.3), 0.0, 0.0, math.cos(0.3)])  # 0.6 rad about x
+    wpos, wv, ww = np.array([0.1, 1.2, -0.3]), np.array([1.0, 0.0, 0.5]), np.array([0.0, 2.0 * 0.6, 2.0 * 0.8])
+    bone, obj = np.array([0.12, 1.25, -0.28]), np.array([0.05, 1.4, -0.1])
+    carried = lambda p: wv + np.cross(ww, p - wpos)  # noqa: E731
+    extra_v, extra_w = np.array([0.0, -3.0, 0.0]), np.array([1.0, 0.0, 0.0])
+
+    def obs(obj_vel, obj_omega):
+        v3 = lambda a: wp.array([a], dtype=wp.vec3)  # noqa: E731
+        out = wp.zeros((1, 36), dtype=float)
+        wp.launch(proactive_observe, dim=1,
+                  inputs=[1, 0, wp.vec3(0.0, 0.0, 0.0), 36, v3(wpos), wp.array([q], dtype=wp.quat), v3(wv), v3(ww),
+                          wp.array([[bone]], dtype=wp.vec3), wp.array([[q]], dtype=wp.quat),
+                          wp.array([[carried(bone)]], dtype=wp.vec3), wp.array([[ww]], dtype=wp.vec3),
+                          wp.zeros((1, 0), dtype=float), wp.array([0], dtype=int), v3(obj),
+                          wp.array([[0, 0, 0, 1.0]], dtype=wp.quat), v3(obj_vel), v3(obj_omega)],
+                  outputs=[out], device="cpu")
+        return out.numpy()[0]
+
+    o = obs(carried(obj), ww)
+    assert np.abs(o[4 + 7:4 + 13]).max() < 1e-5  # the bone's velocity and angular velocity
+    assert np.abs(o[17 + 3:17 + 6]).max() < 1e-5 and np.abs(o[17 + 10:17 + 13]).max() < 1e-5  # the object's
+    o = obs(carried(obj) + extra_v, ww + extra_w)
+    R = np.array([[1, 0, 0], [0, math.cos(0.6), -math.sin(0.6)], [0, math.sin(0.6), math.cos(0.6)]])
+    assert np.allclose(o[17 + 3:17 + 6], R.T @ extra_v, atol=1e-5)
+    assert np.allclose(o[17 + 10:17 + 13], R.T @ extra_w, atol=1e-5)

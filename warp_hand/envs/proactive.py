@@ -366,6 +366,7 @@ def observe(sim: HandSim, obs_out: wp.array, latch: bool) -> None:
     sim.sense(s)
     wp.launch(proactive_observe, dim=m.num_envs,
               inputs=[m.num_bones, m.num_sensors, wp.vec3(*PALM_CENTRE), obs_out.shape[1], s.wrist_pos, s.wrist_rot,
+                      s.wrist_vel, s.wrist_omega,
                       dv.body_pos, dv.body_rot, dv.body_vel, dv.body_omega, dv.touch_seen if latch else dv.touch,
                       m.obj_shape, s.obj_pos, s.obj_rot, s.obj_vel, s.obj_omega],
               outputs=[obs_out], device=m.device)
