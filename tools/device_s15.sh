@@ -8,7 +8,7 @@
 #            networks ($INIT, its config $CFG), then `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
 #            default: the shipped soft brain, runs/s14/init_shipped_soft.pt, trained on at learning rate 1e-4 on the
-#            pipeline throws from 50-65 cm, proactive_pipeline_far_lr1e4.json, against the same from 16-24 cm), then
+#            recorded hand-overs, proactive_bank_lr1e4.json, against the parametric pipeline throws), then
 #            each evaluated on 1024 new throws of its distribution (seed 1) and in the whole pipeline (the heuristic
 #            meta brain starts it at the far end of its training distances)
 #   carry [".devpkgs/b", "runs/s12_signed_all_s0/latest.pt", "runs/s14/init_shipped_soft.pt"];
@@ -53,14 +53,14 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
       --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
     grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
-    for arm in ${ARMS:-far:train/configs/proactive_pipeline_far_lr1e4.json:runs/s14/init_shipped_soft.pt ctrl:train/configs/proactive_pipeline_lr1e4.json:runs/s14/init_shipped_soft.pt}; do
+    for arm in ${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:runs/s14/init_shipped_soft.pt ctrl:train/configs/proactive_pipeline_lr1e4.json:runs/s14/init_shipped_soft.pt}; do
       IFS=: read -r name cfg init <<< "$arm"
       if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt); else start=(--init "$init"); fi
       RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs 4096 --seed 0 \
         --config "$cfg" --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
     done
     wait; pack
-    for arm in ${ARMS:-far ctrl}; do
+    for arm in ${ARMS:-bank ctrl}; do
       name=${arm%%:*}; tail -n 3 "$OUT/dt_$name.txt"
       timeout 100 python -m warp_hand.train.evaluate proactive /tmp/runs/$name/policy.pt --device cuda --episodes 1024 \
         --num-envs 1024 --seed 1 --hand soft > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
