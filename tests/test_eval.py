@@ -4,6 +4,7 @@ import json
 import pytest
 
 from warp_hand.cli import main
+from warp_hand.eval_cmd import _describe_throws
 
 
 def test_eval_writes_the_report_and_names_what_it_skipped(tmp_path):
@@ -58,9 +59,16 @@ def test_both_brains_of_a_section_get_the_trained_brains_throws(tmp_path):
                  "--json", str(js), "--policies", str(tmp_path)]) == 0
     configs = json.loads(js.read_text())["configs"]
     throws = {v["all"]["throws"] for v in configs.values()}
-    lo, hi = want["speed"]
-    assert len(configs) == 2 and throws == {f"{lo:g}-{hi:g} m/s from 0.16-0.24 m, within "
-                                            f"{want['approach_deg']:g} deg of the palm normal"}
+    assert want and len(configs) == 2 and throws == {_describe_throws(want)}
+    assert _describe_throws(want) != _describe_throws({})  # not the default throws
+
+
+def test_throws_are_described_from_the_training_env():
+    assert _describe_throws({"speed": [4.0, 7.5], "approach_deg": 60.0}) == (
+        "4-7.5 m/s from 0.16-0.24 m, within 60 deg of the palm normal")
+    assert _describe_throws({}) == "1-2 m/s from 0.16-0.24 m, on the palm normal"
+    bank = "assets/handover/pipeline_shipped_s11.npz"
+    assert _describe_throws({"handover_bank": bank}) == f"the pipeline's recorded hand-overs in {bank}"
 
 
 def test_6_6_video_shows_both_meta_brains_on_the_same_throw(tmp_path):

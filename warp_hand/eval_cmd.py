@@ -177,6 +177,8 @@ def _describe_throws(overrides: dict) -> str:
     from .train.run import env_config
 
     c = env_config(ProactiveConfig, overrides)
+    if c.handover_bank:  # a brain trained on recorded hand-overs: its bank's throws (warp_hand.envs.handover_bank)
+        return f"the pipeline's recorded hand-overs in {c.handover_bank}"
     return (f"{c.speed[0]:g}-{c.speed[1]:g} m/s from {c.distance[0]:g}-{c.distance[1]:g} m, "
             + (f"within {c.approach_deg:g} deg of the palm normal" if c.approach_deg else "on the palm normal"))
 
