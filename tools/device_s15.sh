@@ -7,7 +7,7 @@
 #   profile  issue 8's open gap: tools/profile_rollout.py at 8192 envs untrained and with a trained checkpoint's
 #            networks ($INIT, its config $CFG), then `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default: the shipped soft brain, runs/s14/init_shipped_soft.pt, trained on at learning rate 1e-4 on the
+#            default: the GPU soft brain shipped until session 15, runs/s14/init_shipped_soft.pt, trained on at learning rate 1e-4 on the
 #            recorded hand-overs, proactive_bank_lr1e4.json, against the parametric pipeline throws), then
 #            each evaluated on 1024 new throws of its distribution (seed 1) and in the whole pipeline (the heuristic
 #            meta brain starts it at the far end of its training distances)
