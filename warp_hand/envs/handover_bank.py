@@ -10,9 +10,10 @@ and whether the pipeline held it. A ProactiveEnv with a bank sets each new episo
 draw among the bank's entries of the shape its curriculum chose, with the palm centre where its own throws
 put it. What a bank leaves out: the wrist stands still (in the pipeline the arm goes on moving), the fingers and
 the soft layer start open and at rest, and the decisions fall every 40 ms from the start (the pipeline's on its
-17 ms ticks). With the brains shipped until session 15 a replay holds 4.7% of the 510 held-out hand-overs and the pipeline 5.5%,
-9 of them the same throws (1.3 expected by chance; before session 15's fix of the pipeline's observed velocities
-the pipeline held 2.2% and the two agreed no better than chance; TRAINING.md, "Open problems").
+17 ms ticks). With the brains shipped until session 15 a replay holds 4.7% of the 510 held-out hand-overs and
+the pipeline 5.5%, 9 of them the same throws (1.3 expected by chance; before session 15's fix of the pipeline's
+observed velocities the pipeline held 2.2% and the two agreed no better than chance; TRAINING.md, "Open
+problems").
 
 File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1) and `version` (FORMAT).
 """
