@@ -68,15 +68,13 @@ def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
 
 def run_catch_cmd(a) -> int:
     throws = make_throws(a.throws, a.seed, a.shape, a.throw_from, a.speed)
-    if a.meta == "auto":
+    auto = a.meta == "auto"
+    if auto:
         from .policies import has_policy
 
         a.meta = "trained" if has_policy(a.policies, "timing") else "heuristic"
-        auto_heuristic = a.meta == "heuristic"
-    else:
-        auto_heuristic = False
     brains = load_brains(a.policies, a.hand, a.proactive, a.meta, a.seed)
-    if auto_heuristic:
+    if auto and a.meta == "heuristic":
         print("catch: no timing brain (timing.pt) in the policies, so the heuristic meta brain starts the proactive "
               f"brain at {brains[2].start_distance * 100:.0f} cm (--meta heuristic); see TRAINING.md")
     batch = a.throws > 1

@@ -44,7 +44,7 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0, sta
     heuristic meta brain starts the proactive brain at start_distance [m]; None: at the far end of the start
     distances the trained proactive brain was trained from (its policy.json's env "distance"; the thesis's 24 cm
     for a brain trained on the default 16-24 cm, a bank or the random brain)."""
-    from .envs.proactive import ProactiveEnv
+    from .envs.proactive import ProactiveConfig, ProactiveEnv
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
     from .train.run import CheckpointError, load_policy, load_proactive_policy
@@ -62,7 +62,8 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0, sta
             timing = load_policy(str(policy_file(folder, "timing")), 12, 2, "timing")
         else:
             if start_distance is None:
-                start_distance = float(getattr(pro, "env_overrides", {}).get("distance", (0.16, 0.24))[1])
+                trained = getattr(pro, "env_overrides", {}).get("distance", ProactiveConfig.distance)
+                start_distance = float(trained[1])
             timing = MetaHeuristic(start_distance)
     except CheckpointError as exc:
         raise PolicyError(str(exc)) from None

@@ -230,6 +230,9 @@ class ProactiveEnv(BatchedVecEnv):
         k = len(table)
         self._shape_ended = torch.zeros(k, device=self.device)  # episodes ended / held at the end, per shape id,
         self._shape_held = torch.zeros(k, device=self.device)  # since the last take_shape_tallies()
+        # the palm centre in the hand frame and in the world (the throws keep it at base_pos + centre), for resets
+        self._centre = torch.as_tensor(PALM_CENTRE, dtype=torch.float32, device=self.device)
+        self._palm = torch.tensor(c.base_pos, dtype=torch.float32, device=self.device) + self._centre
         self._reset_done()
         self._observe()
 
@@ -320,8 +323,7 @@ class ProactiveEnv(BatchedVecEnv):
         self.sim.reset(self._mask, self._reset_q, self._wrist_pos, self._wrist_rot, *self._obj)
         new = wp.to_torch(self._mask).bool()
         self._steps_t.mul_(~new)
-        palm = torch.tensor(c.base_pos, device=self.device) + torch.as_tensor(PALM_CENTRE, device=self.device)
-        near = (wp.to_torch(self._obj[0]) - palm).norm(dim=1) <= c.max_distance
+        near = (wp.to_torch(self._obj[0]) - self._palm).norm(dim=1) <= c.max_distance
         t = wp.to_torch(self._near)
         t.copy_(torch.where(new, near.to(t.dtype), t))
 
@@ -344,11 +346,9 @@ class ProactiveEnv(BatchedVecEnv):
         else:
             k = b.draw(c.seed, wp.to_torch(m.obj_shape), wp.to_torch(self._episode))
         self.bank_entry = torch.where(new[:, 0], b.file_index[k], getattr(self, "bank_entry", b.file_index[k]))
-        centre = torch.as_tensor(PALM_CENTRE, dtype=torch.float32, device=self.device)
-        palm = torch.tensor(c.base_pos, device=self.device) + centre
         rot = b.wrist_rot[k]
-        wrist = palm - (quat_matrix(rot) @ centre[:, None])[..., 0]
-        for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], palm + b.rel_pos[k]),
+        wrist = self._palm - (quat_matrix(rot) @ self._centre[:, None])[..., 0]
+        for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], self._palm + b.rel_pos[k]),
                            (self._obj[1], b.obj_rot[k]), (self._obj[2], b.rel_vel[k]), (self._obj[3], b.obj_omega[k])):
             t = wp.to_torch(out)
             t.copy_(torch.where(new, value, t))

@@ -131,6 +131,9 @@ class TimingEnv(BatchedVecEnv):
         self._pro_terms = [wp.zeros((n, 5), dtype=float, device=d), wp.zeros(n, dtype=float, device=d),
                            wp.zeros(n, dtype=int, device=d), wp.zeros(n, dtype=int, device=d),
                            wp.zeros(n, dtype=int, device=d)]
+        # the reward kernel's step counts (0: never the episode's last step) and drop memory (1: always near; with
+        # max_distance 1e9 nothing is dropped), kept so that a tick allocates nothing
+        self._pro_steps, self._pro_near = wp.zeros(n, dtype=int, device=d), wp.ones(n, dtype=int, device=d)
         self.obs_dim = 12
         self._obs = [torch.zeros(n, 12, device=self.device) for _ in range(2)]
         self._reset(torch.ones(n, dtype=torch.bool, device=self.device))
@@ -238,8 +241,7 @@ class TimingEnv(BatchedVecEnv):
         s, dv, pc = self.sim.state, self.sim.derived, self._pro_cfg
         wp.launch(proactive_rewards, dim=self.num_envs,
                   inputs=[wp.vec3(*PALM_CENTRE), 1e9, 1 << 30, pc.drop_penalty, *pc.weights, s.wrist_pos, s.wrist_rot,
-                          s.obj_pos, dv.touch_count, wp.zeros(self.num_envs, dtype=int, device=self.model.device),
-                          wp.ones(self.num_envs, dtype=int, device=self.model.device)],
+                          s.obj_pos, dv.touch_count, self._pro_steps, self._pro_near],
                   outputs=self._pro_terms, device=self.model.device)
         return wp.to_torch(self._pro_terms[0])
 
