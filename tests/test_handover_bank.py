@@ -179,3 +179,14 @@ def test_with_a_still_arm_the_bank_keeps_the_objects_own_velocity():
         ok = ~np.isnan(m["dist_m"])
         gaps[mode] = np.abs(np.linalg.norm(m["bank_rel_vel"][ok], axis=1) - m["rel_speed_m_s"][ok])
     assert gaps["brain"].max() < 1e-5 and gaps["still"].max() > 0.05
+
+
+def test_a_shipped_bank_is_found_from_any_directory(tmp_path, monkeypatch):
+    """The shipped policies' JSON names their banks "assets/handover/...", relative to a checkout; from another
+    directory (an installed package) that name resolves to the package's copy, and a bank it lacks is still
+    the one clear error."""
+    monkeypatch.chdir(tmp_path)
+    data = load("assets/handover/pipeline_shipped_s5.npz")
+    assert len(data["shape"]) > 0
+    with pytest.raises(BankError, match="nope.npz"):
+        load("assets/handover/nope.npz")

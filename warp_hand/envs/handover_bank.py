@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import os
 import zipfile
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -52,9 +54,24 @@ def _stored(name: str, a) -> np.ndarray:
     return np.asarray(a, dtype={"shape": np.int64, "held": bool}.get(name, np.float32))
 
 
+def resolve(path: str) -> str:
+    """The file a bank path names: the path itself where it exists, else for a path "assets/..." (how the
+    shipped policies' JSON names their banks, relative to a checkout) the installed package's copy, so that a
+    `pip install`ed warp-hand finds the shipped banks from any directory; else the path unchanged."""
+    if os.path.isfile(path):
+        return path
+    parts = Path(path).parts
+    if len(parts) > 1 and parts[0] == "assets":
+        packaged = Path(str(resources.files("warp_hand.assets"))).joinpath(*parts[1:])
+        if packaged.is_file():
+            return str(packaged)
+    return path
+
+
 def load(path: str, num_shapes: int = 4) -> dict[str, np.ndarray]:
     """The bank's arrays, checked: present, readable, this format, the right shapes, finite, shape ids in
-    range; a BankError names the file and what is wrong."""
+    range; a BankError names the file and what is wrong. `path` goes through resolve()."""
+    path = resolve(path)
     if not os.path.isfile(path):
         raise BankError(f"handover bank {path!r} does not exist")
     try:
