@@ -230,6 +230,36 @@ def test_the_proactive_brain_decides_at_25_hz_on_17_ms_ticks():
     assert set(torch.diff(ticks).tolist()) == {2, 3}
 
 
+def test_a_brain_trained_at_50_hz_decides_at_50_hz_with_its_own_action_strength():
+    """A proactive brain whose training env named decision_hz 50 and action_strength_deg 30 (its policy's
+    env_overrides) decides every 20 ms in the pipeline (the k-th decision at the first 17 ms tick at or after
+    20 k ms), and one decision of +1 on every action moves the targets half as far as a 25 Hz brain's (60 deg)."""
+    def run(overrides, ticks):
+        calls, made = [], {}
+
+        def brain(obs):
+            if "env" in made:
+                calls.append(made["env"]._steps_t[0].item())
+            return torch.ones(obs.shape[0], 17)
+
+        brain.env_overrides = overrides
+        env = made["env"] = TimingEnv(1, still_arm, brain, "cpu", TimingConfig(
+            hand="skeleton", seed=6, rewards=False, hold_s=5.0, protime_ends_episode=False))
+        env.auto_reset = False
+        q0 = env.sim.control.q_target.numpy().copy()
+        env.step(torch.tensor([[-1.0, 1.0]]))  # the proactive brain starts and decides on this tick
+        moved = abs(env.sim.control.q_target.numpy() - q0).max()
+        for _ in range(ticks - 1):
+            env.step(torch.tensor([[-1.0, 1.0]]))
+        return torch.tensor(calls), moved
+
+    fast, fast_moved = run({"decision_hz": 50.0, "action_strength_deg": 30.0}, 59)
+    want = torch.tensor([math.ceil(20 * k / 17 - 1e-9) for k in range(50)])
+    assert torch.equal(fast - fast[0], want)
+    slow, slow_moved = run({}, 3)
+    assert fast_moved > 0.1 and math.isclose(fast_moved, slow_moved / 2, rel_tol=1e-5)
+
+
 def test_a_still_arm_stops_when_the_proactive_brain_starts():
     """arm_in_proactive "still": the arm's angles stop changing on the tick the proactive brain starts; "brain":
     the reactive brain goes on moving them."""

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Session 15's GPU calls after staging call 1, in stages (STAGES, default "setup bench longrun profile"):
+# Session 15's GPU calls after staging call 1, in stages (STAGES, default "setup longrun bench profile"):
 #   setup    the install, the card and versions, tests/test_cuda.py (kernels changed since session 7 without a GPU)
 #   bench    `warp-hand bench --soft` at 1024-16384 envs and the skeleton at 8192 (issue 8: re-measured after
 #            session 7's three soft-kernel changes)
@@ -22,7 +22,7 @@ source tools/device_env.sh
 INIT=${INIT:-runs/s12_signed_all_s0/latest.pt}
 CFG=${CFG:-train/configs/proactive_palm_up_signed.json}
 wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
-for stage in ${STAGES:-setup bench longrun profile}; do
+for stage in ${STAGES:-setup longrun bench profile}; do
   case $stage in
   setup)
     device_setup ;;

@@ -6,8 +6,9 @@ proactive environment, whose wrist follows the kinematic arm. Batched over envs 
 so physics runs at 1 kHz for every env all the time (the thesis switched one env between 60 Hz and
 1 kHz to save CPU time; on a GPU the batch costs the same). One step of this environment is one arm
 tick of 17 substeps (58.8 Hz, the nearest whole number of milliseconds to the thesis's 60 Hz). A
-running proactive brain decides at the first tick at least 40 ms after its last decision (every 34
-or 51 ms, 25 Hz on average); in between its targets stand, as in the proactive environment.
+running proactive brain decides at the first tick at least its decision period after its last decision
+(TimingConfig.proactive_period_s; by default the period it was trained at: at 25 Hz every 34 or 51 ms, 40 ms on
+average); in between its targets stand, as in the proactive environment.
 
 Actions (2): a value > 0 starts the reactive / the proactive brain (once; it then keeps running); with
 proactive_start "distance" the second names the distance at which the proactive brain starts.
@@ -50,7 +51,9 @@ class TimingConfig:
     hand: str = "soft"
     shapes: tuple[int, ...] = (0, 1, 2, 3)
     substeps_per_tick: int = 17
-    proactive_period_s: float = 0.040
+    proactive_period_s: float = 0.0
+    """The proactive brain's decision period [s]; 0: the one it was trained at (1 / its env's decision_hz: 40 ms
+    for Table 6.1's 25 Hz, and for any brain whose policy carries no env settings)."""
     start_window: tuple[float, float] = (0.16, 0.24)
     hold_s: float = 1.0
     max_s: float = 3.0
@@ -82,7 +85,7 @@ class TimingConfig:
     goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
     when the proactive one starts)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
-        "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": POSITIVE, "start_window": RANGE,
+        "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -108,13 +111,16 @@ class TimingEnv(BatchedVecEnv):
         self.reactive, self.proactive = reactive, proactive
         # the proactive environment's action table and observations, on this env's sim
         # the proactive brain sees its sensors and moves its DOFs as it was trained to (ProactiveConfig.touch_latch
-        # thumb_x_action and signed_actions; a policy loaded by train.run.load_policy carries the env settings of its
-        # training)
+        # thumb_x_action, signed_actions, action_strength_deg and decision_hz; a policy loaded by
+        # train.run.load_policy carries the env settings of its training)
         trained = getattr(proactive, "env_overrides", {})
         self._latch = bool(trained.get("touch_latch", False))
         self._pro_actions = ActionTable(self.model, bool(trained.get("thumb_x_action", False)),
                                         bool(trained.get("signed_actions", False)))
-        self._pro_cfg = ProactiveConfig()  # the proactive environment's action strength and reward settings
+        # the proactive environment's action strength, decision rate and reward settings, as the brain trained
+        self._pro_cfg = ProactiveConfig(**{k: trained[k] for k in ("action_strength_deg", "decision_hz")
+                                           if k in trained})
+        self.pro_period = c.proactive_period_s or 1.0 / self._pro_cfg.decision_hz
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
@@ -163,7 +169,7 @@ class TimingEnv(BatchedVecEnv):
         self.re_on |= actions[:, 0] > 0
         self.pro_on |= starting
         self.start_dist = torch.where(starting, dist, self.start_dist)
-        self.pro_timer = torch.where(starting, torch.full_like(self.pro_timer, c.proactive_period_s), self.pro_timer)
+        self.pro_timer = torch.where(starting, torch.full_like(self.pro_timer, self.pro_period), self.pro_timer)
         # reactive brain: 3 degrees per tick on the arm, the wrist follows over the tick
         re._observe()  # the reactive brain sees this tick's arm and object
         with torch.no_grad():
@@ -174,8 +180,8 @@ class TimingEnv(BatchedVecEnv):
         moved = (re.q - q_old).abs()
         pos, rot = re.fk(re._q_wp)
         sim.set_wrist_target(pos, rot, self.tick)
-        # proactive brain: decides when its 40 ms are up
-        decide = self.pro_on & (self.pro_timer >= c.proactive_period_s - 1e-9)
+        # proactive brain: decides when its period (40 ms at 25 Hz) is up
+        decide = self.pro_on & (self.pro_timer >= self.pro_period - 1e-9)
         # on the CPU a tick where no env decides skips the proactive brain (zero actions leave the targets as
         # they are: within the clamps since the last decision); on CUDA the check would be a host sync. (A
         # brain with its own random state, like the random heuristic, then draws on other ticks.)
@@ -188,7 +194,7 @@ class TimingEnv(BatchedVecEnv):
             wp.to_torch(sim.derived.touch_seen).mul_((~decide)[:, None])  # the latch restarts where a brain decided
         # the time past the decision instant carries over (reset to 0 it would decide every third 17 ms tick, 51 ms:
         # 19.6 Hz, not the 25 Hz the brain was trained at; so it was until session 14)
-        self.pro_timer = torch.where(decide, self.pro_timer - c.proactive_period_s, self.pro_timer) + self.tick
+        self.pro_timer = torch.where(decide, self.pro_timer - self.pro_period, self.pro_timer) + self.tick
         self.pro_time += self.tick * self.pro_on
         sim.step()
         self._steps_t += 1
