@@ -45,6 +45,21 @@ def test_starting_the_proactive_brain_far_away_is_penalised():
     assert not done.any() and extras["log"]["/reward/protime"] == -1.0 and bool(env.pro_on.all())
 
 
+def test_a_hit_before_the_proactive_brain_started_costs_the_late_start_penalty():
+    """A throw from the env's own start straight at the still arm's palm, the proactive brain never started: the
+    episode ends on the palm hit with r_protime -late_start_penalty (the thesis's -1 by default)."""
+    for penalty in (1.0, 2.5):
+        env = make(n=1, late_start_penalty=penalty, seed=3)
+        palm, _ = env.reactive_env._palm()
+        env.set_throws(torch.tensor([1]), env.reactive_env.obj_pos.clone(), palm.clone(), 4.0)
+        for _ in range(60):
+            _, rew, done, extras = env.step(torch.tensor([[-1.0, -1.0]]))
+            if done.any():
+                break
+        assert bool(done.all()) and not bool(env.pro_on.any())
+        assert extras["log"]["/reward/protime"] == -penalty and float(rew[0]) == -penalty
+
+
 def test_meta_heuristic_runs_the_whole_pipeline():
     env = make(n=6)
     meta = MetaHeuristic()

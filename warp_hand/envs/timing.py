@@ -75,6 +75,11 @@ class TimingConfig:
     gets the thumb onto the object, r_proactive is mostly its thumb penalty (0.3 x -1 a decision), so starting
     the brain at all costs more than letting the object hit the palm (r_protime -1): w_1 = 0 leaves the timing
     learner the terminal terms to choose a start by."""
+    late_start_penalty: float = 1.0
+    """r_protime when the object hits the palm before the proactive brain started (the thesis: -1, as for a start
+    outside the window). With a proactive brain that holds a few percent, starting pays about -0.9 on average
+    (r_prosteady) against -1 for never starting, too little for the timing learner to start on every throw; a
+    larger penalty makes a late start cost more than a start that fails."""
     protime_ends_episode: bool = True
     """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
@@ -87,6 +92,7 @@ class TimingConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
+        "late_start_penalty": NON_NEGATIVE,
         "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -215,7 +221,7 @@ class TimingEnv(BatchedVecEnv):
             r_re = r_pro = torch.zeros_like(r_hit)
         hit = re_terms[:, 3] > 0
         self.palm_hit |= hit
-        r_protime = torch.where(hit & ~self.pro_on, -1.0, r_protime)
+        r_protime = torch.where(hit & ~self.pro_on, -c.late_start_penalty, r_protime)
         r_repos = torch.where(self.pro_on, torch.zeros_like(r_re), re_terms[:, 4])
         inside = wp.to_torch(sim.derived.touch_count)[:, :2].sum(1) > 0
         self.held = inside
