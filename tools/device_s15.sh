@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Session 15's GPU calls after staging call 1, in stages (STAGES, default "setup longrun bench profile"):
+# Session 15's (and 16's) GPU calls after staging call 1, in stages (STAGES, default "setup longrun bench profile"):
 #   setup    the install, the card and versions, tests/test_cuda.py (kernels changed since session 7 without a GPU)
 #   bench    `warp-hand bench --soft` at 1024-16384 envs and the skeleton at 8192 (issue 8: re-measured after
 #            session 7's three soft-kernel changes)
 #   longrun  issue 9's 10,000 episodes in each environment (the proactive one with its energy sampled)
 #   profile  issue 8's open gap: tools/profile_rollout.py at 8192 envs untrained and with a trained checkpoint's
-#            networks ($INIT, its config $CFG), then `warp-hand train` itself for 20 iterations from it
+#            networks ($INIT, its config $CFG; default the shipped soft brain's own checkpoint on the bank), then
+#            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default: the GPU soft brain shipped until session 15, runs/s14/init_shipped_soft.pt, trained on at learning rate 1e-4 on the
-#            recorded hand-overs, proactive_bank_lr1e4.json, against the parametric pipeline throws), then
-#            each evaluated on 1024 new throws of its distribution (seed 1) and in the whole pipeline (the heuristic
-#            meta brain starts it at the far end of its training distances)
-#   carry [".devpkgs/b", "runs/s12_signed_all_s0/latest.pt", "runs/s14/init_shipped_soft.pt"];
+#            default: the shipped soft brain's checkpoint, reports/cpu-2026-12-17/checkpoints/proactive_soft_bank_174.pt,
+#            trained on on the recorded hand-overs at learning rate 1e-4, proactive_bank_lr1e4.json, against Table
+#            6.1's 5e-4, proactive_bank.json, which lost the brain's holds within 30 CPU iterations of 128 envs), then
+#            each evaluated on the 510 held-out hand-overs (pipeline_shipped_s5.npz, in order) and in the whole
+#            pipeline (the heuristic meta brain starts it at the far end of its training distances)
+#   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -19,8 +21,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-runs/s12_signed_all_s0/latest.pt}
-CFG=${CFG:-train/configs/proactive_palm_up_signed.json}
+INIT=${INIT:-reports/cpu-2026-12-17/checkpoints/proactive_soft_bank_174.pt}
+CFG=${CFG:-train/configs/proactive_bank_lr1e4.json}
+HELDOUT='{"handover_bank": "assets/handover/pipeline_shipped_s5.npz", "handover_bank_order": "in_order"}'
 wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
 for stage in ${STAGES:-setup longrun bench profile}; do
   case $stage in
@@ -53,17 +56,17 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
       --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
     grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
-    for arm in ${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:runs/s14/init_shipped_soft.pt ctrl:train/configs/proactive_pipeline_lr1e4.json:runs/s14/init_shipped_soft.pt}; do
+    for arm in ${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:$INIT bank5e4:train/configs/proactive_bank.json:$INIT}; do
       IFS=: read -r name cfg init <<< "$arm"
       if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt); else start=(--init "$init"); fi
       RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs 4096 --seed 0 \
         --config "$cfg" --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
     done
     wait; pack
-    for arm in ${ARMS:-bank ctrl}; do
+    for arm in ${ARMS:-bank bank5e4}; do
       name=${arm%%:*}; tail -n 3 "$OUT/dt_$name.txt"
-      timeout 100 python -m warp_hand.train.evaluate proactive /tmp/runs/$name/policy.pt --device cuda --episodes 1024 \
-        --num-envs 1024 --seed 1 --hand soft > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
+      timeout 100 python -m warp_hand.train.evaluate proactive /tmp/runs/$name/policy.pt --device cuda --episodes 510 \
+        --num-envs 510 --seed 1 --hand soft --env "$HELDOUT" > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
       echo "eval $name: $(head -c 300 "$OUT/eval_$name.json")"
       pipeline_handover $name soft; pack
     done ;;
