@@ -21,11 +21,12 @@ from __future__ import annotations
 
 import os
 import zipfile
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import torch
+
+from ..asset_files import asset_path
 
 FORMAT = 1
 KEYS = {"shape": (), "wrist_rot": (4,), "rel_pos": (3,), "rel_vel": (3,), "obj_rot": (4,), "obj_omega": (3,),
@@ -62,9 +63,10 @@ def resolve(path: str) -> str:
         return path
     parts = Path(path).parts
     if len(parts) > 1 and parts[0] == "assets":
-        packaged = Path(str(resources.files("warp_hand.assets"))).joinpath(*parts[1:])
-        if packaged.is_file():
-            return str(packaged)
+        try:
+            return str(asset_path("/".join(parts[1:])))
+        except FileNotFoundError:
+            pass
     return path
 
 

@@ -44,6 +44,9 @@ from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("reactive", "proactive", "repos", "protime", "prosteady")
 Policy = Callable[[torch.Tensor], torch.Tensor]
+BRAIN_SETTINGS = ("touch_latch", "thumb_x_action", "signed_actions", "action_strength_deg", "decision_hz")
+"""The proactive environment's settings that say what a proactive brain observes and how its actions act, taken
+over from its training (its env_overrides) when the pipeline runs it."""
 
 
 @dataclass
@@ -115,18 +118,14 @@ class TimingEnv(BatchedVecEnv):
         self.tick = c.substeps_per_tick * self.model.params.dt
         self.max_episode_length = int(round(c.max_s / self.tick))
         self.reactive, self.proactive = reactive, proactive
-        # the proactive environment's action table and observations, on this env's sim
-        # the proactive brain sees its sensors and moves its DOFs as it was trained to (ProactiveConfig.touch_latch
-        # thumb_x_action, signed_actions, action_strength_deg and decision_hz; a policy loaded by
-        # train.run.load_policy carries the env settings of its training)
+        # the proactive environment's action table and observations, on this env's sim: the proactive brain sees
+        # its sensors and moves its DOFs as it was trained to (BRAIN_SETTINGS; a policy loaded by
+        # train.run.load_policy carries the env settings of its training); the reward settings stay the defaults
         trained = getattr(proactive, "env_overrides", {})
-        self._latch = bool(trained.get("touch_latch", False))
-        self._pro_actions = ActionTable(self.model, bool(trained.get("thumb_x_action", False)),
-                                        bool(trained.get("signed_actions", False)))
-        # the proactive environment's action strength, decision rate and reward settings, as the brain trained
-        self._pro_cfg = ProactiveConfig(**{k: trained[k] for k in ("action_strength_deg", "decision_hz")
-                                           if k in trained})
-        self.pro_period = c.proactive_period_s or 1.0 / self._pro_cfg.decision_hz
+        self._pro_cfg = pc = ProactiveConfig(**{k: trained[k] for k in BRAIN_SETTINGS if k in trained})
+        self._latch = pc.touch_latch
+        self._pro_actions = ActionTable(self.model, pc.thumb_x_action, pc.signed_actions)
+        self.pro_period = c.proactive_period_s or 1.0 / pc.decision_hz
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
