@@ -155,7 +155,7 @@ def test_a_latched_proactive_brain_sees_the_touches_between_its_decisions():
         still_fingers.env_overrides = {"touch_latch": latch}
         env = TimingEnv(6, arm, still_fingers, "cpu", TimingConfig(hand="skeleton", seed=2,
                                                                     protime_ends_episode=False))
-        assert env._latch is latch
+        assert env._pro_cfg.touch_latch is latch
         meta = MetaHeuristic()
         obs = env.get_observations()["policy"]
         for _ in range(90):

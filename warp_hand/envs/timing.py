@@ -123,7 +123,6 @@ class TimingEnv(BatchedVecEnv):
         # train.run.load_policy carries the env settings of its training); the reward settings stay the defaults
         trained = getattr(proactive, "env_overrides", {})
         self._pro_cfg = pc = ProactiveConfig(**{k: trained[k] for k in BRAIN_SETTINGS if k in trained})
-        self._latch = pc.touch_latch
         self._pro_actions = ActionTable(self.model, pc.thumb_x_action, pc.signed_actions)
         self.pro_period = c.proactive_period_s or 1.0 / pc.decision_hz
         pro_actions = self._pro_actions.num_actions
@@ -246,7 +245,7 @@ class TimingEnv(BatchedVecEnv):
         self.reactive_env.obj_vel.copy_(wp.to_torch(self.sim.state.obj_vel))
 
     def _pro_observe(self) -> None:
-        observe_proactive(self.sim, self._pro_obs, self._latch)
+        observe_proactive(self.sim, self._pro_obs, self._pro_cfg.touch_latch)
 
     def _pro_rewards(self) -> torch.Tensor:
         s, dv, pc = self.sim.state, self.sim.derived, self._pro_cfg
