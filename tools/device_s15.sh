@@ -23,6 +23,7 @@ pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/a
 source tools/device_env.sh
 INIT=${INIT:-reports/cpu-2026-12-17/checkpoints/proactive_soft_bank_174.pt}
 CFG=${CFG:-train/configs/proactive_bank_lr1e4.json}
+ARMS=${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:$INIT bank5e4:train/configs/proactive_bank.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_shipped_s5.npz", "handover_bank_order": "in_order"}'
 wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
 for stage in ${STAGES:-setup longrun bench profile}; do
@@ -56,14 +57,14 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
       --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
     grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
-    for arm in ${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:$INIT bank5e4:train/configs/proactive_bank.json:$INIT}; do
+    for arm in $ARMS; do
       IFS=: read -r name cfg init <<< "$arm"
       if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt); else start=(--init "$init"); fi
       RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs 4096 --seed 0 \
         --config "$cfg" --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
     done
     wait; pack
-    for arm in ${ARMS:-bank bank5e4}; do
+    for arm in $ARMS; do
       name=${arm%%:*}; tail -n 3 "$OUT/dt_$name.txt"
       timeout 100 python -m warp_hand.train.evaluate proactive /tmp/runs/$name/policy.pt --device cuda --episodes 510 \
         --num-envs 510 --seed 1 --hand soft --env "$HELDOUT" > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
