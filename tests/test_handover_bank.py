@@ -190,3 +190,92 @@ def test_a_shipped_bank_is_found_from_any_directory(tmp_path, monkeypatch):
     assert len(data["shape"]) > 0
     with pytest.raises(BankError, match="nope.npz"):
         load("assets/handover/nope.npz")
+
+
+def with_path(arrays, T=30, dt=0.017, vel=(0.0, 0.0, 0.0), omega_z=0.0, palm_vel=(0.0, 0.0, 0.0)):
+    """arrays plus a wrist path: from the hand-over on, the wrist moves at the constant velocity vel [m/s] and turns
+    about world z at omega_z [rad/s] from its wrist_rot (the identity in synthetic())."""
+    n = len(arrays["shape"])
+    t = dt * np.arange(1, T + 1)
+    half = 0.5 * omega_z * t
+    rot = np.stack([np.zeros(T), np.zeros(T), np.sin(half), np.cos(half)], 1)
+    return {**arrays, "palm_vel": np.tile(palm_vel, (n, 1)), "wrist_path_pos": np.tile(np.outer(t, vel), (n, 1, 1)),
+            "wrist_path_rot": np.tile(rot, (n, 1, 1)), "path_dt": dt}
+
+
+def test_a_path_replay_moves_the_wrist_as_recorded(tmp_path):
+    """handover_wrist "path": the wrist follows the bank's path (a straight line at 0.5 m/s while turning about z at
+    2 rad/s: after k 40 ms steps it is 0.02 k m on and turned 0.08 k rad), holds its last pose past the path's end,
+    and the object flies with its own velocity, rel_vel + palm_vel; "still" leaves the wrist where it starts."""
+    path = str(tmp_path / "bank.npz")
+    far = synthetic([0, 0], rel_pos=np.array([[0.0, 0.0, 0.5], [0.0, 0.0, 0.6]]))  # never near: no drop ends it
+    save(path, with_path(far, T=20, vel=(0.5, 0.0, 0.0), omega_z=2.0, palm_vel=(0.0, 1.0, 0.0)))
+    assert load(path)["wrist_path_pos"].shape == (2, 20, 3)
+    env = ProactiveEnv(2, "cpu", ProactiveConfig(hand="skeleton", shapes=(0,), handover_bank=path,
+                                                 handover_wrist="path"))
+    assert np.allclose(env._obj[2].numpy(), [0.0, -3.0, 0.0])  # rel_vel (0, -4, 0) + palm_vel (0, 1, 0)
+    start = env.sim.state.wrist_pos.numpy().copy()
+    zero = torch.zeros(2, env.num_actions)
+    for k in range(1, 12):
+        env.step(zero)
+        s = env.sim.state
+        t = min(0.04 * k, 20 * 0.017)  # the path ends at 0.34 s
+        assert np.allclose(s.wrist_pos.numpy() - start, [[0.5 * t, 0.0, 0.0]] * 2, atol=1e-5), k
+        angle = 2 * np.arccos(np.clip(s.wrist_rot.numpy()[:, 3], -1, 1))
+        assert np.allclose(angle, 2.0 * t, atol=1e-4) and (s.wrist_rot.numpy()[:, 2] > 0).all(), k
+    still = ProactiveEnv(2, "cpu", ProactiveConfig(hand="skeleton", shapes=(0,), handover_bank=path))
+    first = still.sim.state.wrist_pos.numpy().copy()
+    assert np.allclose(still._obj[2].numpy(), [0.0, -4.0, 0.0])
+    still.step(zero)
+    assert np.allclose(still.sim.state.wrist_pos.numpy(), first)
+
+
+def test_the_pipeline_records_the_wrists_path_after_the_hand_over(tmp_path):
+    """A moving arm: the recorded path is the wrist's offset from its hand-over position at each later tick (the
+    first one a tick's motion, none of them all zero), and rel_vel + palm_vel is the object's own velocity (the one
+    the still-arm bank keeps, the same throws); with the arm stopped the path stands still and palm_vel is 0."""
+    def pushing_arm(obs):
+        return torch.ones(obs.shape[0], 7) * 0.5
+
+    banks = {}
+    for mode in ("brain", "still"):
+        env = TimingEnv(4, pushing_arm, still(17), "cpu", TimingConfig(hand="skeleton", seed=3, arm_in_proactive=mode,
+                                                                         hold_s=0.2, protime_ends_episode=False))
+        ticks = []
+
+        def meta(obs):
+            ticks.append(1)
+            return torch.tensor([[1.0, 1.0 if len(ticks) >= 5 else -1.0]]).repeat(obs.shape[0], 1)
+
+        entries = bank_entries(measure(env, meta))
+        banks[mode] = entries
+        p = str(tmp_path / f"{mode}.npz")
+        save(p, entries)
+        assert load(p)["wrist_path_pos"].shape == (4, 13, 3)  # ceil(0.2 s / 17 ms) + 1 ticks
+    b, s = banks["brain"], banks["still"]
+    step = np.linalg.norm(b["wrist_path_pos"][:, 0], axis=1)
+    assert (step > 1e-4).all() and (np.linalg.norm(b["wrist_path_pos"][:, -1], axis=1) > step).all()
+    assert np.abs(s["wrist_path_pos"]).max() < 1e-6 and np.abs(s["palm_vel"]).max() == 0
+    assert np.allclose(s["wrist_path_rot"], s["wrist_rot"][:, None], atol=1e-6)
+    assert np.allclose(b["rel_vel"] + b["palm_vel"], s["rel_vel"], atol=1e-4)
+
+
+def test_bad_paths_are_one_clear_error(tmp_path):
+    """A partial path, a path of another length, a bad path_dt: one clear error; a format-1 bank (no path) still
+    loads, and a path replay of it says it needs one."""
+    for name, arrays, why in (("partial", {**synthetic([0]), "palm_vel": np.zeros((1, 3))}, "partial path"),
+                              ("short", {**with_path(synthetic([0, 1])), "wrist_path_rot": np.zeros((2, 5, 4))},
+                               "wrist_path_rot has shape"),
+                              ("dt", with_path(synthetic([0]), dt=0.0), "path_dt must")):
+        p = tmp_path / f"{name}.npz"
+        with pytest.raises(ValueError, match=why):
+            save(str(p), arrays)
+        np.savez(p, version=np.int64(2), **arrays)
+        with pytest.raises(BankError, match=why):
+            load(str(p))
+    v1 = tmp_path / "v1.npz"
+    np.savez(v1, version=np.int64(1), **synthetic([0]))
+    assert "palm_vel" not in load(str(v1))
+    with pytest.raises(BankError, match="needs a handover_bank with the wrist's path"):
+        ProactiveEnv(2, "cpu", ProactiveConfig(hand="skeleton", shapes=(0,), handover_bank=str(v1),
+                                               handover_wrist="path"))

@@ -43,8 +43,9 @@ from .envs.timing import TimingEnv
 FIELDS = ("dist_m", "rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m", "in_front", "along_palm",
           "held")
 MEASURED = FIELDS[:6]  # the real-valued fields, summarized by percentiles
-BANK = {"shape": 1, "wrist_rot": 4, "rel_pos": 3, "rel_vel": 3, "obj_rot": 4, "obj_omega": 3}
-"""The recorded state (handover_bank.KEYS less held), kept by measure() as "bank_<name>" (env, size)."""
+BANK = {"shape": 1, "wrist_rot": 4, "rel_pos": 3, "rel_vel": 3, "obj_rot": 4, "obj_omega": 3, "palm_vel": 3}
+"""The recorded state (handover_bank.KEYS less held, and palm_vel), kept by measure() as "bank_<name>" (env, size);
+the wrist's path as "bank_wrist_path_pos" and "bank_wrist_path_rot" (env, T, 3 / 4), its tick as "bank_path_dt"."""
 
 
 def arrival_direction(v: np.ndarray) -> np.ndarray:
@@ -67,6 +68,12 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     out["held"] = np.zeros(n, bool)
     for k, size in BANK.items():
         out[f"bank_{k}"] = np.full((n, size), np.nan)
+    # the wrist's path after the hand-over: its pose at the end of each tick of the proactive phase (hold_s), NaN
+    # until recorded; padded with the last pose below
+    T = int(np.ceil(env.cfg.hold_s / env.tick - 1e-9)) + 1
+    path_pos, path_rot = np.full((n, T, 3), np.nan), np.full((n, T, 4), np.nan)
+    wrist0 = torch.zeros(n, 3, device=env.device)
+    since = np.full(n, -1)  # ticks recorded since the hand-over; -1 before it
     started = torch.zeros(n, dtype=torch.bool, device=env.device)
     # a bank's object velocity is the one the hand meets: relative to the moving palm, or, where the arm stops when the
     # proactive brain starts (arm_in_proactive "still"), the object's own
@@ -80,15 +87,17 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
         env._sync_object_to_reactive()
         palm, _ = re._palm()
         rel = re.obj_pos - palm
-        vrel = re.obj_vel - (palm - palm_before) / env.tick
+        palm_vel = (palm - palm_before) / env.tick
+        vrel = re.obj_vel - palm_vel
         R = re._wrist_R.clone()  # the hand's axes of the same instant (the tick below moves the arm)
         local = (rel[:, None] @ R)[:, 0]
         vlocal = (vrel[:, None] @ R)[:, 0]
-        palm_before = palm
         st = env.sim.state
         state = {"shape": re.shape[:, None].float(), "wrist_rot": wp.to_torch(st.wrist_rot), "rel_pos": rel,
                  "rel_vel": re.obj_vel if still else vrel, "obj_rot": wp.to_torch(st.obj_rot),
-                 "obj_omega": wp.to_torch(st.obj_omega)}
+                 "obj_omega": wp.to_torch(st.obj_omega),
+                 "palm_vel": torch.zeros_like(palm_vel) if still else palm_vel}
+        wrist_before = wp.to_torch(st.wrist_pos).clone()
         state = {k: v.clone() for k, v in state.items()}  # before the tick moves them (the Warp arrays in place)
         obs, _, done, _ = env.step(meta(obs))
         obs = obs["policy"]
@@ -105,12 +114,27 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
             out["along_palm"][new] = arrival_direction(vlocal.cpu().numpy())[new]
             for k, v in state.items():
                 out[f"bank_{k}"][new] = v.cpu().numpy()[new]
+            newt = torch.as_tensor(new, device=env.device)
+            wrist0[newt] = wrist_before[newt]
+            since[new] = 0
+        palm_before = palm
+        rec = (since >= 0) & (since < T) & ~ended.cpu().numpy()  # this tick moved the wrist of a running phase
+        if rec.any():
+            e = np.flatnonzero(rec)
+            path_pos[e, since[e]] = (wp.to_torch(st.wrist_pos) - wrist0).cpu().numpy()[e]
+            path_rot[e, since[e]] = wp.to_torch(st.wrist_rot).cpu().numpy()[e]
+            since[e] += 1
         started |= env.pro_on
         finished = done.bool() & ~ended
         out["held"][finished.cpu().numpy()] = env.last_flags["held_at_end"][finished].cpu().numpy()
         ended |= done.bool()
         if bool(ended.all()):
             break
+    for e in np.flatnonzero(since > 0):  # after the phase ended: its last pose
+        path_pos[e, since[e]:], path_rot[e, since[e]:] = path_pos[e, since[e] - 1], path_rot[e, since[e] - 1]
+    for e in np.flatnonzero(since == 0):  # ended on the hand-over's tick itself: never in practice; stand still
+        path_pos[e], path_rot[e] = 0.0, out["bank_wrist_rot"][e]
+    out["bank_wrist_path_pos"], out["bank_wrist_path_rot"], out["bank_path_dt"] = path_pos, path_rot, env.tick
     return out
 
 
@@ -191,9 +215,10 @@ def main(argv=None) -> int:
 def bank_entries(m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The hand-overs of measure()'s envs whose proactive brain started, as handover_bank.save takes them."""
     ok = ~np.isnan(m["dist_m"])
-    entries = {k: m[f"bank_{k}"][ok] for k in BANK}
+    entries = {k: m[f"bank_{k}"][ok] for k in (*BANK, "wrist_path_pos", "wrist_path_rot")}
     entries["shape"] = entries["shape"][:, 0].astype(np.int64)
     entries["held"] = m["held"][ok]
+    entries["path_dt"] = m["bank_path_dt"]
     return entries
 
 

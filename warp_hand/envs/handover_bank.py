@@ -15,7 +15,8 @@ the pipeline 5.5%, 9 of them the same throws (1.3 expected by chance; before ses
 observed velocities the pipeline held 2.2% and the two agreed no better than chance; TRAINING.md, "Open
 problems").
 
-File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1) and `version` (FORMAT).
+File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1), `version` (FORMAT; format 1, without a
+path, still loads) and, all or none, the arrays of PATH_KEYS ((N, T, k), T >= 1) with `path_dt` (the arm tick [s]).
 """
 from __future__ import annotations
 
@@ -28,10 +29,16 @@ import torch
 
 from ..asset_files import asset_path
 
-FORMAT = 1
+FORMAT = 2
+READABLE = (1, 2)
 KEYS = {"shape": (), "wrist_rot": (4,), "rel_pos": (3,), "rel_vel": (3,), "obj_rot": (4,), "obj_omega": (3,),
         "held": ()}
 """Array name -> the shape of one entry (quaternions x, y, z, w as Warp stores them)."""
+PATH_KEYS = {"palm_vel": (3,), "wrist_path_pos": (-1, 3), "wrist_path_rot": (-1, 4)}
+"""The wrist's path after the hand-over, one entry's shapes (-1: T, the same for every array): palm_vel, the
+palm's velocity taken off the object's (the object's own velocity is rel_vel + palm_vel; zero where the arm
+stopped); wrist_path_pos[j] and wrist_path_rot[j], the wrist's position minus its position at the hand-over and
+its world rotation at (j + 1) path_dt after the hand-over (after the pipeline's episode ended: its last pose)."""
 
 
 class BankError(ValueError):
@@ -39,15 +46,41 @@ class BankError(ValueError):
 
 
 def save(path: str, arrays: dict[str, np.ndarray]) -> None:
-    """Write a bank (arrays: KEYS) through a temporary file and a rename: never half a file."""
-    n = len(arrays["shape"])
-    for k, tail in KEYS.items():
-        if np.shape(arrays[k]) != (n, *tail):
-            raise ValueError(f"bank array {k!r} must have shape {(n, *tail)}, not {np.shape(arrays[k])}")
+    """Write a bank (arrays: KEYS, and PATH_KEYS with path_dt or none of them) through a temporary file and a
+    rename: never half a file."""
+    problem = _check(arrays)
+    if problem:
+        raise ValueError(f"bank for {path!r}{problem}")
+    keys = [*KEYS, *(PATH_KEYS if "palm_vel" in arrays else ())]
+    extra = {"path_dt": np.float64(arrays["path_dt"])} if "palm_vel" in arrays else {}
     tmp = f"{path}.part"
     with open(tmp, "wb") as f:
-        np.savez_compressed(f, version=np.int64(FORMAT), **{k: _stored(k, arrays[k]) for k in KEYS})
+        np.savez_compressed(f, version=np.int64(FORMAT), **extra, **{k: _stored(k, arrays[k]) for k in keys})
     os.replace(tmp, path)
+
+
+def _check(data: dict) -> str:
+    """What is wrong with a bank's arrays, to follow its name (" lacks ...", ": k has shape ..."; "" where nothing
+    is): the keys, shapes, finiteness."""
+    missing = sorted(set(KEYS) - set(data))
+    if missing:
+        return f" lacks {', '.join(missing)}"
+    path = [k for k in (*PATH_KEYS, "path_dt") if k in data]
+    if path and len(path) != len(PATH_KEYS) + 1:
+        return f" has a partial path ({', '.join(path)}): give all of {', '.join((*PATH_KEYS, 'path_dt'))} or none"
+    n = len(data["shape"])
+    if n < 1:
+        return " is empty"
+    t = np.shape(data["wrist_path_pos"])[1] if path and np.ndim(data["wrist_path_pos"]) == 3 else 1
+    for k, tail in (*KEYS.items(), *(PATH_KEYS.items() if path else ())):
+        want = (n, *(t if d == -1 else d for d in tail))
+        if np.shape(data[k]) != want:
+            return f": {k} has shape {np.shape(data[k])}, not {want}"
+        if np.asarray(data[k]).dtype.kind == "f" and not np.isfinite(data[k]).all():
+            return f": {k} holds NaN or inf"
+    if path and not (np.ndim(data["path_dt"]) == 0 and 0 < float(data["path_dt"]) < 1):
+        return f": path_dt must be one number within (0, 1) s, not {data['path_dt']!r}"
+    return ""
 
 
 def _stored(name: str, a) -> np.ndarray:
@@ -81,19 +114,12 @@ def load(path: str, num_shapes: int = 4) -> dict[str, np.ndarray]:
             data = {k: z[k] for k in z.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
         raise BankError(f"handover bank {path!r} cannot be read ({exc.__class__.__name__}: {exc})") from None
-    if "version" not in data or int(data["version"]) != FORMAT:
-        raise BankError(f"handover bank {path!r} is not of format {FORMAT} (version {data.get('version')!r})")
-    missing = sorted(set(KEYS) - set(data))
-    if missing:
-        raise BankError(f"handover bank {path!r} lacks {', '.join(missing)}")
-    n = len(data["shape"])
-    if n < 1:
-        raise BankError(f"handover bank {path!r} is empty")
-    for k, tail in KEYS.items():
-        if data[k].shape != (n, *tail):
-            raise BankError(f"handover bank {path!r}: {k} has shape {data[k].shape}, not {(n, *tail)}")
-        if data[k].dtype.kind == "f" and not np.isfinite(data[k]).all():
-            raise BankError(f"handover bank {path!r}: {k} holds NaN or inf")
+    if "version" not in data or int(data["version"]) not in READABLE:
+        raise BankError(f"handover bank {path!r} is not of format {' or '.join(map(str, READABLE))} "
+                        f"(version {data.get('version')!r})")
+    problem = _check(data)
+    if problem:
+        raise BankError(f"handover bank {path!r}{problem}")
     if data["shape"].min() < 0 or data["shape"].max() >= num_shapes:
         raise BankError(f"handover bank {path!r}: shape ids must be 0..{num_shapes - 1}")
     return data
@@ -120,6 +146,13 @@ class HandoverBank:
         t = lambda k: torch.as_tensor(data[k][order], dtype=torch.float32, device=device)  # noqa: E731
         self.wrist_rot, self.rel_pos, self.rel_vel = t("wrist_rot"), t("rel_pos"), t("rel_vel")
         self.obj_rot, self.obj_omega = t("obj_rot"), t("obj_omega")
+        self.has_path = "palm_vel" in data
+        if self.has_path:
+            self.palm_vel, self.path_pos, self.path_rot = t("palm_vel"), t("wrist_path_pos"), t("wrist_path_rot")
+            self.path_dt = float(data["path_dt"])
+            # the poses from the hand-over's on, (N, T + 1, k): point 0 no offset and the hand-over's rotation
+            self._path_pos = torch.cat([torch.zeros_like(self.path_pos[:, :1]), self.path_pos], 1)
+            self._path_rot = torch.cat([self.wrist_rot[:, None], self.path_rot], 1)
         self.shape = torch.as_tensor(data["shape"][order], dtype=torch.int64, device=device)
         self.held_in_file = torch.as_tensor(data["held"].astype(bool), device=device)  # in the file's order
         self.file_index = torch.as_tensor(order, dtype=torch.int64, device=device)  # sorted position -> file's
@@ -138,6 +171,20 @@ class HandoverBank:
     def in_order(self, i: torch.Tensor) -> torch.Tensor:
         """The sorted indices of the file's entries i mod N (the file's order, not the shape-sorted one)."""
         return self._order[i % self.size]
+
+    def wrist_at(self, k: torch.Tensor, t: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The wrist's offset from its hand-over position (env, 3) and its world rotation (env, 4) at t (env,) s
+        after the hand-over on the paths of entries k (env,): straight between the recorded poses (the hand-over's
+        at t = 0: no offset, wrist_rot), the rotation normalized (nlerp); past the path's end its last pose."""
+        f = (t.to(torch.float32) / self.path_dt).clamp(0, self.path_pos.shape[1])
+        j = f.floor().to(torch.int64).clamp(max=self.path_pos.shape[1] - 1)
+        w = (f - j.to(f.dtype))[:, None]
+        pos, rot = self._path_pos, self._path_rot
+        p = pos[k, j] * (1 - w) + pos[k, j + 1] * w
+        q0, q1 = rot[k, j], rot[k, j + 1]
+        q1 = torch.where((q0 * q1).sum(1, keepdim=True) < 0, -q1, q1)
+        q = q0 * (1 - w) + q1 * w
+        return p, q / q.norm(dim=1, keepdim=True)
 
     def draw(self, seed: int, shape: torch.Tensor, episode: torch.Tensor) -> torch.Tensor:
         """Entry indices (env,), each among the entries of its env's shape, from (seed, env, episode)."""

@@ -32,7 +32,7 @@ from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE, PALM_UP_FLAT
 from ..sim import HandSim
 from .common import BatchedVecEnv
-from .handover_bank import HandoverBank
+from .handover_bank import BankError, HandoverBank
 from .reactive import quat_matrix
 from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
 
@@ -91,6 +91,12 @@ class ProactiveConfig:
     """How a bank's entries are drawn. "by_shape": at random among those of the shape the curriculum chose.
     "in_order" (evaluation): env e's k-th episode replays entry (e + (k - 1) num_envs) mod N with its own shape,
     so num_envs = N episodes replay every hand-over once (the curriculum's shapes are then unused)."""
+    handover_wrist: str = "still"
+    """What the wrist does in an episode from a bank. "still" (sessions 14-17): it stands at the hand-over's pose.
+    "path" (session 18; a bank of format 2 with a path): it moves as the arm moved it in the pipeline after the
+    hand-over (warp_hand.envs.handover_bank.PATH_KEYS), and the object flies with its own velocity (relative +
+    the palm's). In the pipeline the arm's give after the hand-over makes more than half of the catches (session
+    17: 82 of 184 throws held with the arm stopped there; TRAINING.md), which a still wrist leaves out."""
     touch_latch: bool = False
     """False (the thesis): the touch sensors are observed as they are at the decision instant. True: a sensor
     reads 1 if it touched the object at any substep since the last decision (an impact on the skeleton hand
@@ -131,7 +137,8 @@ class ProactiveConfig:
         "rot_x_mid_deg": Limit(-90.0, 90.0),
         "approach_deg": Limit(0.0, 90.0), "aim_offset": Limit(0.0, 0.2), "action_strength_deg": POSITIVE,
         "max_distance": POSITIVE, "drop_penalty": NON_NEGATIVE, "seed": NON_NEGATIVE,
-        "handover_bank_order": Limit(choices=("by_shape", "in_order"))}
+        "handover_bank_order": Limit(choices=("by_shape", "in_order")),
+        "handover_wrist": Limit(choices=("still", "path"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -203,6 +210,10 @@ class ProactiveEnv(BatchedVecEnv):
         self._shape_mass = wp.array([s.mass for s in table], dtype=float, device=d)
         self._shape_inertia = wp.array(np.stack([s.inertia for s in table]).astype(np.float32), dtype=wp.vec3, device=d)
         self.bank = HandoverBank(c.handover_bank, len(table), self.device) if c.handover_bank else None
+        self._path = c.handover_wrist == "path"
+        if self._path and (self.bank is None or not self.bank.has_path):
+            raise BankError(f"handover_wrist 'path' needs a handover_bank with the wrist's path (format 2, "
+                            f"`warp-hand handover --record`); {c.handover_bank or 'no bank'!r} has none")
         self.set_shapes(c.shapes)
         n = num_envs
         self.obs_dim = self.obs_size(m)
@@ -222,6 +233,9 @@ class ProactiveEnv(BatchedVecEnv):
         self._reset_q = wp.zeros((n, m.num_links), dtype=float, device=d)
         self._wrist_pos = wp.zeros(n, dtype=wp.vec3, device=d)
         self._wrist_rot = wp.zeros(n, dtype=wp.quat, device=d)
+        if self._path:  # the wrist's targets along a bank's path, and each episode's hand-over wrist position
+            self._path_target = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d)]
+            self._wrist0 = torch.zeros(n, 3, device=self.device)
         self._obj = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d),
                      wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.vec3, device=d)]
         self._steps_t = wp.to_torch(self._steps)
@@ -270,6 +284,8 @@ class ProactiveEnv(BatchedVecEnv):
                              f"not {tuple(actions.shape)}")
         self._actions_t.copy_(actions.detach())
         self.actions_table.apply(self._actions, self.sim.control.q_target, c.action_strength_deg)
+        if self._path:
+            self._follow_path()
         self.sim.step()
         self._steps_t += 1
         s, dv = self.sim.state, self.sim.derived
@@ -348,10 +364,24 @@ class ProactiveEnv(BatchedVecEnv):
         self.bank_entry = torch.where(new[:, 0], b.file_index[k], getattr(self, "bank_entry", b.file_index[k]))
         rot = b.wrist_rot[k]
         wrist = self._palm - (quat_matrix(rot) @ self._centre[:, None])[..., 0]
+        vel = b.rel_vel[k]
+        if self._path:  # the palm moves on as it did: the object keeps its own velocity
+            vel = vel + b.palm_vel[k]
+            self._bank_k = torch.where(new[:, 0], k, getattr(self, "_bank_k", k))
+            self._wrist0.copy_(torch.where(new, wrist, self._wrist0))
         for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], self._palm + b.rel_pos[k]),
-                           (self._obj[1], b.obj_rot[k]), (self._obj[2], b.rel_vel[k]), (self._obj[3], b.obj_omega[k])):
+                           (self._obj[1], b.obj_rot[k]), (self._obj[2], vel), (self._obj[3], b.obj_omega[k])):
             t = wp.to_torch(out)
             t.copy_(torch.where(new, value, t))
+
+    def _follow_path(self) -> None:
+        """The wrist's target at the end of this step: the bank path's pose one step later than the last."""
+        step_s = self.sim.substeps * self.model.params.dt
+        offset, rot = self.bank.wrist_at(self._bank_k, (self._steps_t + 1).to(torch.float32) * step_s)
+        pos, q = (wp.to_torch(a) for a in self._path_target)
+        pos.copy_(self._wrist0 + offset)
+        q.copy_(rot)
+        self.sim.set_wrist_target(*self._path_target, step_s)
 
     def _observe(self) -> None:
         observe(self.sim, self._obs_wp[self._which], self.cfg.touch_latch)
