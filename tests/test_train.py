@@ -342,3 +342,16 @@ def test_an_exported_policy_becomes_an_init_checkpoint(trained, tmp_path):
         cfp.main([str(root / "reactive" / "policy.pt"), "--donor", str(run / "latest.pt"),
                   "--out", str(tmp_path / "r")])
     assert e.value.code == 2 and not (tmp_path / "r").exists()
+
+
+def test_the_cli_reports_a_resumed_runs_own_iterations(tmp_path, capsys):
+    """`warp-hand train --resume` says how many iterations it ran and from which on, not the checkpoint's total as
+    if it had run them all."""
+    from warp_hand.cli import main
+
+    out = str(tmp_path / "r")
+    base = ["train", "reactive", "--num-envs", "2", "--out", out, "--no-progress"]
+    assert main([*base, "--max-iterations", "2"]) == 0
+    assert "trained reactive for 2 iterations (" in capsys.readouterr().out
+    assert main([*base, "--max-iterations", "1", "--resume", f"{out}/latest.pt"]) == 0
+    assert "trained reactive for 1 iterations (iterations 2 to 3) (48 env-steps" in capsys.readouterr().out

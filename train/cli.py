@@ -53,6 +53,8 @@ def run(a, error) -> int:
         error(str(exc))
     if summary.get("rank", 0) != 0:  # torchrun: rank 0 reports
         return 0
-    print(f"trained {summary['learner']} for {summary['iterations']} iterations ({summary['env_steps']:,} env-steps "
+    done = summary["iterations"] - summary["start_iteration"]  # a resumed run counts on from its checkpoint
+    upto = f" (iterations {summary['start_iteration']} to {summary['iterations']})" if summary["start_iteration"] else ""
+    print(f"trained {summary['learner']} for {done} iterations{upto} ({summary['env_steps']:,} env-steps "
           f"in {summary['wall_s']:.1f} s); wrote {a.out or 'runs/' + a.learner}/policy.pt")
     return 0
