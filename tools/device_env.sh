@@ -11,9 +11,18 @@ device_install() {
 # `device_setup`: the install, the card and versions ($OUT/gpu.txt) and the CUDA tests ($OUT/test_cuda.txt, their last
 # line printed)
 device_setup() {
+  device_card
+  device_tests
+}
+# `device_card`: the install and the card and versions alone; `device_tests`: the CUDA tests alone (session 18: a
+# call with little device time left runs the long run and the bench before the tests)
+device_card() {
   device_install "$OUT/install.txt"
   nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
   python -c "import warp, torch; print(warp.__version__, torch.__version__)" >> "$OUT/gpu.txt" 2>&1
+  cat "$OUT/gpu.txt"
+}
+device_tests() {
   timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1
   tail -n 1 "$OUT/test_cuda.txt"
 }

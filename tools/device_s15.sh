@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Session 15's (and 16's) GPU calls after staging call 1, in stages (STAGES, default "setup longrun bench profile"):
-#   setup    the install, the card and versions, tests/test_cuda.py (kernels changed since session 7 without a GPU)
+#   setup    the install, the card and versions, tests/test_cuda.py (kernels changed since session 7 without a GPU);
+#            card and tests: its two halves (STAGES="card longrun bench tests": the tests last)
 #   bench    `warp-hand bench --soft` at 1024-16384 envs and the skeleton at 8192 (issue 8: re-measured after
 #            session 7's three soft-kernel changes)
 #   longrun  issue 9's 10,000 episodes in each environment (the proactive one with its energy sampled)
@@ -8,11 +9,11 @@
 #            networks ($INIT, its config $CFG; default the shipped soft brain's own checkpoint on the bank), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default: the shipped soft brain's checkpoint, reports/cpu-2026-12-17/checkpoints/proactive_soft_bank_174.pt,
-#            trained on on the recorded hand-overs at learning rate 1e-4, proactive_bank_lr1e4.json, against Table
-#            6.1's 5e-4, proactive_bank.json, which lost the brain's holds within 30 CPU iterations of 128 envs), then
-#            each evaluated on the 510 held-out hand-overs (pipeline_shipped_s5.npz, in order) and in the whole
-#            pipeline (the heuristic meta brain starts it at the far end of its training distances)
+#            default (session 18): the shipped soft brain's checkpoint, reports/cpu-2026-12-18/checkpoints/
+#            proactive_soft_path_100.pt, trained on on the recorded hand-overs with the wrist on its recorded path at
+#            learning rate 1e-4, proactive_bank_path.json, and at 3e-4, proactive_bank_path_lr3e4.json), then each
+#            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
+#            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -21,15 +22,19 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/cpu-2026-12-17/checkpoints/proactive_soft_bank_174.pt}
-CFG=${CFG:-train/configs/proactive_bank_lr1e4.json}
-ARMS=${ARMS:-bank:train/configs/proactive_bank_lr1e4.json:$INIT bank5e4:train/configs/proactive_bank.json:$INIT}
-HELDOUT='{"handover_bank": "assets/handover/pipeline_shipped_s5.npz", "handover_bank_order": "in_order"}'
+INIT=${INIT:-reports/cpu-2026-12-18/checkpoints/proactive_soft_path_100.pt}
+CFG=${CFG:-train/configs/proactive_bank_path.json}
+ARMS=${ARMS:-path:train/configs/proactive_bank_path.json:$INIT path3e4:train/configs/proactive_bank_path_lr3e4.json:$INIT}
+HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
 for stage in ${STAGES:-setup longrun bench profile}; do
   case $stage in
   setup)
     device_setup ;;
+  card)
+    device_card ;;
+  tests)
+    device_tests ;;
   bench)
     python -c "
 import warp as wp, time

@@ -13,7 +13,9 @@ the soft layer start open and at rest, and the decisions fall every 40 ms from t
 17 ms ticks). With the brains shipped until session 15 a replay holds 4.7% of the 510 held-out hand-overs and
 the pipeline 5.5%, 9 of them the same throws (1.3 expected by chance; before session 15's fix of the pipeline's
 observed velocities the pipeline held 2.2% and the two agreed no better than chance; TRAINING.md, "Open
-problems").
+problems"). With session 17's brains, on the 509 held-out hand-overs of pipeline_path_s5.npz that the pipeline
+held 20.0% of, a replay with the wrist still holds 8.1% (24 the same throws) and one along the path 18.9% (59
+the same throws, 19 expected by chance; session 18).
 
 File: a NumPy .npz with the arrays of KEYS ((N,) or (N, k), N >= 1), `version` (FORMAT; format 1, without a
 path, still loads) and, all or none, the arrays of PATH_KEYS ((N, T, k), T >= 1) with `path_dt` (the arm tick [s]).
