@@ -19,8 +19,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
 - held: the env's held_at_end at the end of the proactive phase.
 
 With --record FILE it also writes the hand-overs themselves (shape, wrist rotation, the object's state relative to
-the palm centre; warp_hand.envs.handover_bank), for the proactive environment to train on
-(ProactiveConfig.handover_bank).
+the palm centre, and the wrist's path over the proactive phase; warp_hand.envs.handover_bank), for the proactive
+environment to train on (ProactiveConfig.handover_bank, handover_wrist).
 
     warp-hand handover [--throws 256] [--hand skeleton] [--policies DIR] [--meta heuristic] [--device D]
                        [--arm brain|still] [--record FILE.npz]
