@@ -54,7 +54,8 @@ def run(a, error) -> int:
     if summary.get("rank", 0) != 0:  # torchrun: rank 0 reports
         return 0
     done = summary["iterations"] - summary["start_iteration"]  # a resumed run counts on from its checkpoint
-    upto = f" (iterations {summary['start_iteration']} to {summary['iterations']})" if summary["start_iteration"] else ""
+    first = summary["start_iteration"]
+    upto = f" (iterations {first} to {summary['iterations']})" if first else ""
     print(f"trained {summary['learner']} for {done} iterations{upto} ({summary['env_steps']:,} env-steps "
           f"in {summary['wall_s']:.1f} s); wrote {a.out or 'runs/' + a.learner}/policy.pt")
     return 0
