@@ -232,7 +232,8 @@ def test_a_path_replay_moves_the_wrist_as_recorded(tmp_path):
 
 def test_the_pipeline_records_the_wrists_path_after_the_hand_over(tmp_path):
     """A moving arm: the recorded path is the wrist's offset from its hand-over position at each later tick (the
-    first one a tick's motion, none of them all zero), and rel_vel + palm_vel is the object's own velocity (the one
+    first one a tick's motion, the last further on; the phase runs its hold_s, as a start beyond 24 cm does not end
+    it), and rel_vel + palm_vel is the object's own velocity (the one
     the still-arm bank keeps, the same throws); with the arm stopped the path stands still and palm_vel is 0."""
     def pushing_arm(obs):
         return torch.ones(obs.shape[0], 7) * 0.5

@@ -53,8 +53,9 @@ def save(path: str, arrays: dict[str, np.ndarray]) -> None:
     problem = _check(arrays)
     if problem:
         raise ValueError(f"bank for {path!r}{problem}")
-    keys = [*KEYS, *(PATH_KEYS if "palm_vel" in arrays else ())]
-    extra = {"path_dt": np.float64(arrays["path_dt"])} if "palm_vel" in arrays else {}
+    has_path = "palm_vel" in arrays  # _check: all of PATH_KEYS or none
+    keys = [*KEYS, *(PATH_KEYS if has_path else ())]
+    extra = {"path_dt": np.float64(arrays["path_dt"])} if has_path else {}
     tmp = f"{path}.part"
     with open(tmp, "wb") as f:
         np.savez_compressed(f, version=np.int64(FORMAT), **extra, **{k: _stored(k, arrays[k]) for k in keys})
@@ -150,11 +151,11 @@ class HandoverBank:
         self.obj_rot, self.obj_omega = t("obj_rot"), t("obj_omega")
         self.has_path = "palm_vel" in data
         if self.has_path:
-            self.palm_vel, self.path_pos, self.path_rot = t("palm_vel"), t("wrist_path_pos"), t("wrist_path_rot")
-            self.path_dt = float(data["path_dt"])
+            self.palm_vel, self.path_dt = t("palm_vel"), float(data["path_dt"])
             # the poses from the hand-over's on, (N, T + 1, k): point 0 no offset and the hand-over's rotation
-            self._path_pos = torch.cat([torch.zeros_like(self.path_pos[:, :1]), self.path_pos], 1)
-            self._path_rot = torch.cat([self.wrist_rot[:, None], self.path_rot], 1)
+            pos = t("wrist_path_pos")
+            self._path_pos = torch.cat([torch.zeros_like(pos[:, :1]), pos], 1)
+            self._path_rot = torch.cat([self.wrist_rot[:, None], t("wrist_path_rot")], 1)
         self.shape = torch.as_tensor(data["shape"][order], dtype=torch.int64, device=device)
         self.held_in_file = torch.as_tensor(data["held"].astype(bool), device=device)  # in the file's order
         self.file_index = torch.as_tensor(order, dtype=torch.int64, device=device)  # sorted position -> file's
@@ -178,10 +179,11 @@ class HandoverBank:
         """The wrist's offset from its hand-over position (env, 3) and its world rotation (env, 4) at t (env,) s
         after the hand-over on the paths of entries k (env,): straight between the recorded poses (the hand-over's
         at t = 0: no offset, wrist_rot), the rotation normalized (nlerp); past the path's end its last pose."""
-        f = (t.to(torch.float32) / self.path_dt).clamp(0, self.path_pos.shape[1])
-        j = f.floor().to(torch.int64).clamp(max=self.path_pos.shape[1] - 1)
-        w = (f - j.to(f.dtype))[:, None]
         pos, rot = self._path_pos, self._path_rot
+        last = pos.shape[1] - 1  # T, the recorded poses after the hand-over's
+        f = (t.to(torch.float32) / self.path_dt).clamp(0, last)
+        j = f.floor().to(torch.int64).clamp(max=last - 1)
+        w = (f - j.to(f.dtype))[:, None]
         p = pos[k, j] * (1 - w) + pos[k, j + 1] * w
         q0, q1 = rot[k, j], rot[k, j + 1]
         q1 = torch.where((q0 * q1).sum(1, keepdim=True) < 0, -q1, q1)

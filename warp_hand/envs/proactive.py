@@ -233,9 +233,8 @@ class ProactiveEnv(BatchedVecEnv):
         self._reset_q = wp.zeros((n, m.num_links), dtype=float, device=d)
         self._wrist_pos = wp.zeros(n, dtype=wp.vec3, device=d)
         self._wrist_rot = wp.zeros(n, dtype=wp.quat, device=d)
-        if self._path:  # the wrist's targets along a bank's path, and each episode's hand-over wrist position
+        if self._path:  # the wrist's targets along a bank's path
             self._path_target = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d)]
-            self._wrist0 = torch.zeros(n, 3, device=self.device)
         self._obj = [wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.quat, device=d),
                      wp.zeros(n, dtype=wp.vec3, device=d), wp.zeros(n, dtype=wp.vec3, device=d)]
         self._steps_t = wp.to_torch(self._steps)
@@ -367,19 +366,19 @@ class ProactiveEnv(BatchedVecEnv):
         vel = b.rel_vel[k]
         if self._path:  # the palm moves on as it did: the object keeps its own velocity
             vel = vel + b.palm_vel[k]
-            self._bank_k = torch.where(new[:, 0], k, getattr(self, "_bank_k", k))
-            self._wrist0.copy_(torch.where(new, wrist, self._wrist0))
         for out, value in ((self._wrist_rot, rot), (self._wrist_pos, wrist), (self._obj[0], self._palm + b.rel_pos[k]),
                            (self._obj[1], b.obj_rot[k]), (self._obj[2], vel), (self._obj[3], b.obj_omega[k])):
             t = wp.to_torch(out)
             t.copy_(torch.where(new, value, t))
 
     def _follow_path(self) -> None:
-        """The wrist's target at the end of this step: the bank path's pose one step later than the last."""
+        """The wrist's target at the end of this step: the bank path's pose one step later than the last, from the
+        episode's hand-over wrist position (_wrist_pos, which only a reset writes)."""
         step_s = self.sim.substeps * self.model.params.dt
-        offset, rot = self.bank.wrist_at(self._bank_k, (self._steps_t + 1).to(torch.float32) * step_s)
+        k = self.bank.in_order(self.bank_entry)  # the entry's place among the bank's sorted ones
+        offset, rot = self.bank.wrist_at(k, (self._steps_t + 1).to(torch.float32) * step_s)
         pos, q = (wp.to_torch(a) for a in self._path_target)
-        pos.copy_(self._wrist0 + offset)
+        pos.copy_(wp.to_torch(self._wrist_pos) + offset)
         q.copy_(rot)
         self.sim.set_wrist_target(*self._path_target, step_s)
 
