@@ -59,6 +59,21 @@ def test_handover_state_of_a_known_throw():
     s = summarize(m)
     assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5
     assert s["along_palm"] == {want: 1.0}
+    assert m["shape"][0] == env.reactive_env.shape[0] and s["held_by_shape"] == {
+        ("sphere", "cube", "capsule", "prism")[m["shape"][0]]: 0.0}
+
+
+def test_held_is_summarized_per_shape_and_averaged_over_the_shapes_thrown():
+    """6 envs: 2 spheres (1 held), 3 cubes (3 held), 1 prism (none held), no capsule: overall 4 of 6; per shape
+    1/2, 1, 0; their mean 0.5, which weighs each shape thrown alike."""
+    m = {"dist_m": np.full(6, 0.2), "held": np.array([True, False, True, True, True, False]),
+         "shape": np.array([0, 0, 1, 1, 1, 3])}
+    for k in ("rel_speed_m_s", "approach_deg", "palm_up", "fingers_up", "aim_offset_m"):
+        m[k] = np.zeros(6)
+    m["in_front"], m["along_palm"] = np.ones(6, bool), np.full(6, "sideways", dtype=object)
+    s = summarize(m)
+    assert s["held"] == 4 / 6 and s["held_by_shape"] == {"sphere": 0.5, "cube": 1.0, "prism": 0.0}
+    assert s["held_shape_mean"] == 0.5
 
 
 def test_path_offset_worked_by_hand():

@@ -6,7 +6,9 @@ export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
 for d in kernels train assets; do ln -sfn ../$d warp_hand/$d; done
 device_install() {
   bash .devpkgs/b/install.sh > "$1" 2>&1
-  python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/tensorboard-*.whl >> "$1" 2>&1
+  if compgen -G "/tmp/devpkgs/*.whl" > /dev/null; then  # wheels staged into .devpkgs/a beside Warp's first half
+    python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/site /tmp/devpkgs/*.whl >> "$1" 2>&1
+  fi
 }
 # `device_setup`: the install, the card and versions ($OUT/gpu.txt) and the CUDA tests ($OUT/test_cuda.txt, their last
 # line printed)

@@ -6,7 +6,8 @@
 #            session 7's three soft-kernel changes)
 #   longrun  issue 9's 10,000 episodes in each environment (the proactive one with its energy sampled)
 #   profile  issue 8's open gap: tools/profile_rollout.py at 8192 envs untrained and with a trained checkpoint's
-#            networks ($INIT, its config $CFG; default the shipped soft brain's own checkpoint on the bank), then
+#            networks ($INIT, its config $CFG; default the shipped soft brain's own checkpoint on the bank), the
+#            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
 #            default (session 18): the shipped soft brain's checkpoint, reports/cpu-2026-12-18/checkpoints/
@@ -49,11 +50,11 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
     timeout 60 wh bench --device cuda --envs 8192 --json "$OUT/bench_skeleton.json" > "$OUT/bench_skeleton.txt" 2>&1
     grep -v '^Warp\|^Module' "$OUT/bench_skeleton.txt" | tail -3 ;;
   longrun)
-    timeout 120 wh longrun --device cuda --num-envs 4096 --json "$OUT/longrun.json" --no-progress \
+    timeout 150 wh longrun --device cuda --num-envs 4096 --energy-every 5 --json "$OUT/longrun.json" --no-progress \
       > "$OUT/longrun.txt" 2>&1; tail -n 5 "$OUT/longrun.txt" ;;
   profile)
-    for name in untrained trained; do
-      if [ $name = trained ]; then start=(--init "$INIT"); else start=(); fi
+    for name in untrained trained trained_tb; do  # trained_tb: with rsl-rl's TensorBoard logger on, as in training
+      case $name in untrained) start=() ;; trained) start=(--init "$INIT") ;; *) start=(--init "$INIT" --tensorboard) ;; esac
       timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" "${start[@]}" \
         --json "$OUT/profile_8192_$name.json" > "$OUT/profile_8192_$name.txt" 2>&1
       echo "$name: $(head -1 "$OUT/profile_8192_$name.txt")"; pack

@@ -1,7 +1,7 @@
 """Where the time of a PPO iteration goes (issue 8: the share of the physics rate reached inside training).
 
     python tools/profile_rollout.py --device cuda --num-envs 4096 [--hand soft] [--iterations 3] [--json F]
-                                    [--config FILE] [--init CHECKPOINT]
+                                    [--config FILE] [--init CHECKPOINT] [--tensorboard]
 
 Builds the proactive learner exactly as `warp-hand train proactive` does (train.run's make_env and Runner),
 then runs rsl-rl's rollout loop by hand for --iterations iterations: first untimed (every phase launched
@@ -12,11 +12,16 @@ logging, and the PPO update. The first iteration compiles and captures, so it is
 Then two policy steps with every kernel timed (kernels.bench.profile_kernels), the brain acting, and how many
 envs touch the object. --init loads a trained checkpoint's networks (as `warp-hand train --init`): a brain that
 holds the object keeps it in contact with the hand, where an untrained one lets it bounce off, and the physics
-does contact work only where there is contact.
+does contact work only where there is contact. --tensorboard gives the runner a log folder (a temporary one), as
+`warp-hand train` does: rsl-rl's logger then keeps per-step sums of the rewards and episode extras inside the
+rollout and writes TensorBoard at the end of each iteration (its own phase, "logger.log"); without it the
+logger does nothing.
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import time
 from collections import defaultdict
@@ -27,7 +32,8 @@ import warp as wp
 from warp_hand.asset_files import HAND_KINDS
 
 
-def build(device: str, num_envs: int, hand: str, config: str | None, init: str | None = None):
+def build(device: str, num_envs: int, hand: str, config: str | None, init: str | None = None,
+          log_dir: str | None = None):
     from warp_hand.train.config import default_config, load_overrides
     from warp_hand.train.curriculum import ShapeCurriculum
     from warp_hand.train.run import Runner, make_env
@@ -36,7 +42,7 @@ def build(device: str, num_envs: int, hand: str, config: str | None, init: str |
     cur = ShapeCurriculum(starts=(0, 0, 0))
     cur.update(0)
     env = make_env("proactive", num_envs, device, 0, hand, cur, {}, cfg.env)
-    runner = Runner(env, cfg.rsl_rl(), log_dir=None, device=str(env.device))
+    runner = Runner(env, cfg.rsl_rl(), log_dir=log_dir, device=str(env.device))
     runner.meta, runner.curriculum = {}, cur
     if init:
         runner.load(init, load_cfg={"actor": True, "critic": True}, map_location=str(env.device))
@@ -51,10 +57,14 @@ def main(argv=None) -> int:
     p.add_argument("--config", default=None, help="a train config file (as `warp-hand train --config`)")
     p.add_argument("--iterations", type=int, default=3)
     p.add_argument("--init", default=None, help="a checkpoint whose networks act (default: untrained ones)")
+    p.add_argument("--tensorboard", action="store_true", help="log as `warp-hand train` does (a temporary folder)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     wp.config.quiet = True
-    env, runner = build(a.device, a.num_envs, a.hand, a.config, a.init)
+    import tempfile
+
+    log_dir = tempfile.mkdtemp(prefix="profile_rollout_") if a.tensorboard else None
+    env, runner = build(a.device, a.num_envs, a.hand, a.config, a.init, log_dir)
     from rsl_rl.utils.utils import find_nonfinite
 
     dev = torch.device(env.device)
@@ -85,6 +95,8 @@ def main(argv=None) -> int:
     alg.train_mode()
     obs = env.get_observations().to(runner.device)
 
+    it = [0]
+
     def iteration(obs):
         with torch.inference_mode():
             for _ in range(steps):
@@ -94,7 +106,10 @@ def main(argv=None) -> int:
                 sd = clock("storage (process_env_step)", alg.process_env_step, obs, rew, dones, extras)
                 clock("logger", runner.logger.process_env_step, dones, extras, sd)
             clock("compute returns", alg.compute_returns, obs)
-        clock("PPO update", alg.update)
+        loss, stats = clock("PPO update", alg.update)
+        it[0] += 1
+        with contextlib.redirect_stdout(io.StringIO()):  # its console report (times given as 1 s: not ours)
+            clock("logger.log (TensorBoard)", runner.logger.log, it[0], 0, 1 + 2 * a.iterations, 1.0, 1.0, loss, stats)
         return obs
 
     obs = iteration(obs)  # compile kernels, capture the graph
@@ -122,7 +137,8 @@ def main(argv=None) -> int:
     per_it = {k: v / a.iterations for k, v in timers.items()}
     per_it["env step, not physics"] = per_it["env step (all)"] - per_it["physics (HandSim.step)"]
     substeps = steps * a.num_envs * env.sim.substeps
-    res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "init": a.init, "steps_per_iteration": steps,
+    res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "init": a.init, "tensorboard": a.tensorboard,
+           "steps_per_iteration": steps,
            "substeps_per_step": env.sim.substeps, "iteration_s": free_s, "iteration_s_synchronized": timed_s,
            "phases_s": per_it, "kernels_ms_per_substep": kernels,
            "envs_with_soft_contact": int((env.sim.derived.soft_count.numpy() > 0).sum()),

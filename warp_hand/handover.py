@@ -16,7 +16,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
 - in_front: the object is on the palm side of the hand (palm-frame z > 0);
 - along_palm: the direction of its relative velocity along the palm (arrival_direction: head-on, towards the
   fingertips, the wrist, or sideways), summarized as shares;
-- held: the env's held_at_end at the end of the proactive phase.
+- held: the env's held_at_end at the end of the proactive phase; summarized overall, per shape of the throw
+  (held_by_shape) and as the mean of the four shapes' shares (held_shape_mean: issue 5's "averaged over shapes").
 
 With --record FILE it also writes the hand-overs themselves (shape, wrist rotation, the object's state relative to
 the palm centre, and the wrist's path over the proactive phase; warp_hand.envs.handover_bank), for the proactive
@@ -66,6 +67,7 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
     out["in_front"] = np.zeros(n, bool)
     out["along_palm"] = np.full(n, "", dtype=object)
     out["held"] = np.zeros(n, bool)
+    out["shape"] = re.shape.cpu().numpy().astype(np.int64)  # each env's throw (one episode per env)
     for k, size in BANK.items():
         out[f"bank_{k}"] = np.full((n, size), np.nan)
     # the wrist's path after the hand-over: its pose at the end of each tick of the proactive phase (hold_s), NaN
@@ -140,9 +142,16 @@ def measure(env: TimingEnv, meta) -> dict[str, np.ndarray]:
 
 def summarize(m: dict[str, np.ndarray]) -> dict:
     """Percentiles (10, 25, 50, 75, 90) of the measured fields over the envs whose proactive brain started,
-    the shares in front, within 45 and 60 degrees, and the held share."""
+    the shares in front, within 45 and 60 degrees, and the held share: of all envs, of each shape's envs
+    (held_by_shape, the shapes thrown) and the mean of those (held_shape_mean)."""
+    from .evaluation import SHAPES
+
     ok = ~np.isnan(m["dist_m"])
     s = {"envs": int(len(ok)), "proactive_started": int(ok.sum()), "held": float(m["held"].mean())}
+    if "shape" in m:
+        s["held_by_shape"] = {name: float(m["held"][m["shape"] == k].mean()) for k, name in enumerate(SHAPES)
+                              if (m["shape"] == k).any()}
+        s["held_shape_mean"] = float(np.mean(list(s["held_by_shape"].values())))
     for k in MEASURED:
         v = m[k][ok & ~np.isnan(m[k])]
         if len(v):
