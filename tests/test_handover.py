@@ -73,7 +73,7 @@ def test_held_is_summarized_per_shape_and_averaged_over_the_shapes_thrown():
     m["in_front"], m["along_palm"] = np.ones(6, bool), np.full(6, "sideways", dtype=object)
     s = summarize(m)
     assert s["held"] == 4 / 6 and s["held_by_shape"] == {"sphere": 0.5, "cube": 1.0, "prism": 0.0}
-    assert s["held_shape_mean"] == 0.5
+    assert s["held_shape_mean"] == 0.5 and s["thrown_by_shape"] == {"sphere": 2, "cube": 3, "prism": 1}
 
 
 def test_path_offset_worked_by_hand():

@@ -152,6 +152,8 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
         s["held_by_shape"] = {name: float(m["held"][m["shape"] == k].mean()) for k, name in enumerate(SHAPES)
                               if (m["shape"] == k).any()}
         s["held_shape_mean"] = float(np.mean(list(s["held_by_shape"].values())))
+        s["thrown_by_shape"] = {name: int((m["shape"] == k).sum()) for k, name in enumerate(SHAPES)
+                                if (m["shape"] == k).any()}
     for k in MEASURED:
         v = m[k][ok & ~np.isnan(m[k])]
         if len(v):
