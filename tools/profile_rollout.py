@@ -159,6 +159,10 @@ def main(argv=None) -> int:
         from warp_hand.output_dir import write_text_atomic
 
         write_text_atomic(a.json, json.dumps(res, indent=1))
+    if log_dir:
+        import shutil
+
+        shutil.rmtree(log_dir, ignore_errors=True)
     return 0
 
 

@@ -17,7 +17,8 @@ proactive brain started, as its first decision saw it (the end of the tick befor
 - along_palm: the direction of its relative velocity along the palm (arrival_direction: head-on, towards the
   fingertips, the wrist, or sideways), summarized as shares;
 - held: the env's held_at_end at the end of the proactive phase; summarized overall, per shape of the throw
-  (held_by_shape) and as the mean of the four shapes' shares (held_shape_mean: issue 5's "averaged over shapes").
+  (held_by_shape, with thrown_by_shape) and as the mean of the shares of the shapes thrown (held_shape_mean:
+  issue 5's "averaged over shapes").
 
 With --record FILE it also writes the hand-overs themselves (shape, wrist rotation, the object's state relative to
 the palm centre, and the wrist's path over the proactive phase; warp_hand.envs.handover_bank), for the proactive
