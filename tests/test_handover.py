@@ -5,6 +5,7 @@ import torch
 
 from warp_hand.arm import ArmSpec
 from warp_hand.envs.timing import TimingConfig, TimingEnv
+from warp_hand.evaluation import SHAPES
 from warp_hand.handover import measure, summarize
 from warp_hand.heuristics import MetaHeuristic
 from warp_hand.rotations import quat_to_matrix
@@ -59,8 +60,7 @@ def test_handover_state_of_a_known_throw():
     s = summarize(m)
     assert s["proactive_started"] == 1 and s["held"] == 0.0 and len(s["approach_deg"]) == 5
     assert s["along_palm"] == {want: 1.0}
-    assert m["shape"][0] == env.reactive_env.shape[0] and s["held_by_shape"] == {
-        ("sphere", "cube", "capsule", "prism")[m["shape"][0]]: 0.0}
+    assert m["shape"][0] == env.reactive_env.shape[0] and s["held_by_shape"] == {SHAPES[m["shape"][0]]: 0.0}
 
 
 def test_held_is_summarized_per_shape_and_averaged_over_the_shapes_thrown():

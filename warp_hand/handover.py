@@ -150,11 +150,10 @@ def summarize(m: dict[str, np.ndarray]) -> dict:
     ok = ~np.isnan(m["dist_m"])
     s = {"envs": int(len(ok)), "proactive_started": int(ok.sum()), "held": float(m["held"].mean())}
     if "shape" in m:
-        s["held_by_shape"] = {name: float(m["held"][m["shape"] == k].mean()) for k, name in enumerate(SHAPES)
-                              if (m["shape"] == k).any()}
+        thrown = {name: m["shape"] == k for k, name in enumerate(SHAPES) if (m["shape"] == k).any()}
+        s["held_by_shape"] = {name: float(m["held"][sel].mean()) for name, sel in thrown.items()}
         s["held_shape_mean"] = float(np.mean(list(s["held_by_shape"].values())))
-        s["thrown_by_shape"] = {name: int((m["shape"] == k).sum()) for k, name in enumerate(SHAPES)
-                                if (m["shape"] == k).any()}
+        s["thrown_by_shape"] = {name: int(sel.sum()) for name, sel in thrown.items()}
     for k in MEASURED:
         v = m[k][ok & ~np.isnan(m[k])]
         if len(v):
