@@ -20,16 +20,18 @@ def probe():
     return mod
 
 
-def test_the_sphere_is_resized_and_its_inertia_scaled_then_restored(probe):
-    undo = probe.patch_sphere(0.03, 10.0)
+def test_the_objects_are_resized_and_the_sphere_inertia_scaled_then_restored(probe):
+    undo = probe.patch_sphere(0.03, 10.0, cube_half=0.03)
     try:
-        sphere = ObjectTable.load().shapes[0]
+        sphere, cube = ObjectTable.load().shapes[:2]
     finally:
         undo()
+    assert np.allclose(cube.size, 0.03) and np.allclose(cube.inertia, cube.mass * (2 * 0.03) ** 2 / 6)  # m a^2 / 6
     assert sphere.size[0] == 0.03
     np.testing.assert_allclose(sphere.inertia, 10.0 * 0.4 * sphere.mass * 0.03**2)  # 2/5 m r^2 of a solid ball
-    again = ObjectTable.load().shapes[0]
+    again, cube = ObjectTable.load().shapes[:2]
     assert again.size[0] == 0.035 and np.allclose(again.inertia, 0.4 * again.mass * 0.035**2)
+    assert np.allclose(cube.size, 0.025)
 
 
 def test_the_brain_sees_a_cube_where_a_sphere_flies(probe):

@@ -1,6 +1,6 @@
-"""Why the soft hand holds no spheres (issue 5): `python -m train.evaluate` with the sphere changed in one way.
+"""Why the soft hand holds no spheres (issue 5): `python -m train.evaluate` with the sphere (or cube) changed.
 
-    python tools/sphere_probe.py [--radius R] [--inertia-scale S] [--seen-as-cube] -- EVALUATE-ARGS...
+    python tools/sphere_probe.py [--radius R] [--inertia-scale S] [--seen-as-cube] [--cube-half H] -- EVALUATE-ARGS...
 
 EVALUATE-ARGS are those of `python -m train.evaluate` (e.g. `proactive POLICY --episodes 509 --num-envs 509
 --env '{"handover_bank": ..., "handover_bank_order": "in_order", "handover_wrist": "path"}'`). The changes,
@@ -9,6 +9,8 @@ each for this run only (assets/objects.json is not touched):
 - --inertia-scale S: the sphere's inertia times S (1000: it hardly turns, so it slides instead of rolling).
 - --seen-as-cube: the proactive brain's shape inputs (the id and the one-hot) say "cube" where a sphere flies;
   the physics still has the sphere.
+- --cube-half H: the cube's half extent [m] (objects.json: 0.025), its mass kept: the same test of size on a shape
+  that does not roll.
 Prints evaluate's JSON (per-shape success).
 """
 from __future__ import annotations
@@ -26,8 +28,9 @@ import warp_hand.envs.proactive as proactive  # noqa: E402
 import warp_hand.objects as objects  # noqa: E402
 
 
-def patch_sphere(radius: float | None, inertia_scale: float):
-    """ObjectTable.load with the sphere's radius and inertia changed; returns the function that undoes it."""
+def patch_sphere(radius: float | None, inertia_scale: float, cube_half: float | None = None):
+    """ObjectTable.load with the sphere's radius and inertia (and the cube's size) changed; returns the function that
+    undoes it."""
     original = objects.ObjectTable.__dict__["load"]
     load = original.__func__
 
@@ -35,6 +38,8 @@ def patch_sphere(radius: float | None, inertia_scale: float):
         doc = copy.deepcopy(doc if doc is not None else objects.load_json("objects.json"))
         if radius is not None:
             doc["shapes"][0]["radius"] = radius
+        if cube_half is not None:
+            doc["shapes"][1]["half_extents"] = [cube_half] * 3
         table = load(cls, doc)
         table.shapes[0].inertia = table.shapes[0].inertia * inertia_scale
         return table
@@ -73,14 +78,17 @@ def main(argv=None) -> int:
     p.add_argument("--radius", type=float, default=None)
     p.add_argument("--inertia-scale", type=float, default=1.0)
     p.add_argument("--seen-as-cube", action="store_true")
+    p.add_argument("--cube-half", type=float, default=None)
     p.add_argument("evaluate_args", nargs=argparse.REMAINDER)
     a = p.parse_args(argv)
     if a.radius is not None and not 0.005 <= a.radius <= 0.1:
         p.error(f"--radius must be within [0.005, 0.1] m, not {a.radius}")
+    if a.cube_half is not None and not 0.005 <= a.cube_half <= 0.1:
+        p.error(f"--cube-half must be within [0.005, 0.1] m, not {a.cube_half}")
     if a.inertia_scale <= 0.0:
         p.error(f"--inertia-scale must be > 0, not {a.inertia_scale}")
     rest = a.evaluate_args[1:] if a.evaluate_args[:1] == ["--"] else a.evaluate_args
-    patch_sphere(a.radius, a.inertia_scale)
+    patch_sphere(a.radius, a.inertia_scale, a.cube_half)
     if a.seen_as_cube:
         patch_seen_as_cube()
     from train.evaluate import main as evaluate
