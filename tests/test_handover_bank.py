@@ -280,3 +280,31 @@ def test_bad_paths_are_one_clear_error(tmp_path):
     with pytest.raises(BankError, match="needs a handover_bank with the wrist's path"):
         ProactiveEnv(2, "cpu", ProactiveConfig(hand="skeleton", shapes=(0,), handover_bank=str(v1),
                                                handover_wrist="path"))
+
+
+def test_banks_joined_by_pathsep_load_as_one_in_order(tmp_path):
+    """"a:b" (os.pathsep) is one bank of a's entries then b's, as if the arrays had been saved together; files that
+    disagree on the path (one without, another length) are one clear error, and a missing one is named."""
+    import os
+
+    a, b = with_path(synthetic([0, 1])), with_path(synthetic([2, 3, 1], held=np.ones(3, bool)))
+    save(str(tmp_path / "a.npz"), a)
+    save(str(tmp_path / "b.npz"), b)
+    both = {k: np.concatenate([a[k], b[k]]) for k in a if k != "path_dt"}
+    save(str(tmp_path / "ab.npz"), {**both, "path_dt": a["path_dt"]})
+    joined = load(os.pathsep.join([str(tmp_path / "a.npz"), str(tmp_path / "b.npz")]))
+    whole = load(str(tmp_path / "ab.npz"))
+    assert sorted(joined) == sorted(whole)
+    for k in whole:
+        assert np.array_equal(joined[k], whole[k]) and joined[k].dtype == whole[k].dtype, k
+    assert list(joined["shape"]) == [0, 1, 2, 3, 1] and list(joined["held"]) == [False, False, True, True, True]
+    save(str(tmp_path / "short.npz"), with_path(synthetic([0]), T=10))
+    save(str(tmp_path / "none.npz"), synthetic([0]))
+    for other, why in (("short", "differ in length"), ("none", "some have the wrist's path")):
+        with pytest.raises(BankError, match=why):
+            load(os.pathsep.join([str(tmp_path / "a.npz"), str(tmp_path / f"{other}.npz")]))
+    with pytest.raises(BankError, match="missing.npz"):
+        load(os.pathsep.join([str(tmp_path / "a.npz"), str(tmp_path / "missing.npz")]))
+    env = ProactiveEnv(5, "cpu", ProactiveConfig(hand="skeleton", handover_bank=os.pathsep.join(
+        [str(tmp_path / "a.npz"), str(tmp_path / "b.npz")]), handover_bank_order="in_order", handover_wrist="path"))
+    assert env.bank.size == 5

@@ -108,7 +108,31 @@ def resolve(path: str) -> str:
 
 def load(path: str, num_shapes: int = 4) -> dict[str, np.ndarray]:
     """The bank's arrays, checked: present, readable, this format, the right shapes, finite, shape ids in
-    range; a BankError names the file and what is wrong. `path` goes through resolve()."""
+    range; a BankError names the file and what is wrong. `path` goes through resolve(). Several files joined by
+    os.pathsep (":" on Linux, as in PATH) are one bank, their entries in that order: all with a path of the same
+    length and path_dt, or all without."""
+    parts = path.split(os.pathsep)
+    if len(parts) == 1:
+        return _load_file(path, num_shapes)
+    banks = [_load_file(p, num_shapes) for p in parts]
+    has_path = {"palm_vel" in b for b in banks}
+    if len(has_path) > 1:
+        raise BankError(f"handover banks {path!r}: some have the wrist's path and some not")
+    keys = [*KEYS, *(PATH_KEYS if has_path.pop() else ())]
+    joined = {"version": np.int64(FORMAT)}
+    if "palm_vel" in keys:
+        steps = {b["wrist_path_pos"].shape[1] for b in banks}
+        dts = {float(b["path_dt"]) for b in banks}
+        if len(steps) > 1 or len(dts) > 1:
+            raise BankError(f"handover banks {path!r}: their paths differ in length ({sorted(steps)} steps) or "
+                            f"step ({sorted(dts)} s)")
+        joined["path_dt"] = np.float64(dts.pop())
+    joined.update({k: np.concatenate([b[k] for b in banks]) for k in keys})
+    return joined
+
+
+def _load_file(path: str, num_shapes: int) -> dict[str, np.ndarray]:
+    """load() of one file."""
     path = resolve(path)
     if not os.path.isfile(path):
         raise BankError(f"handover bank {path!r} does not exist")

@@ -84,7 +84,8 @@ class ProactiveConfig:
     handover_bank: str = ""
     """"" (the thesis's setting and ours): the throws above. A path: each new episode's hand rotation and object
     state (relative to the palm centre) are drawn from this bank of recorded pipeline hand-overs (`warp-hand
-    handover --record FILE`; warp_hand.envs.handover_bank) among its entries of the shape the curriculum chose;
+    handover --record FILE`; warp_hand.envs.handover_bank; several files joined by os.pathsep are one bank)
+    among its entries of the shape the curriculum chose;
     pose, the turns, distance, speed, approach and aim are then unused. Our addition (session 14): the brain
     trains on what the reactive brain hands over, not on a parametric guess at it."""
     handover_bank_order: str = "by_shape"
