@@ -1,23 +1,16 @@
 """tools/sphere_probe.py: its two patches change what they say, for the run only."""
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch
 import warp as wp
+from conftest import load_tool
 
 from warp_hand.objects import ObjectTable
-
-TOOL = Path(__file__).parents[1] / "tools" / "sphere_probe.py"
 
 
 @pytest.fixture(scope="module")
 def probe():
-    spec = importlib.util.spec_from_file_location("sphere_probe", TOOL)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_tool("sphere_probe")
 
 
 def test_the_objects_are_resized_and_the_sphere_inertia_scaled_then_restored(probe):
@@ -52,4 +45,3 @@ def test_the_brain_sees_a_cube_where_a_sphere_flies(probe):
     assert (seen[:, -5] == 1).all() and (seen[:, -4:] == torch.tensor([0.0, 1.0, 0.0, 0.0])).all()
     assert (plain[:, -5] == 0).all() and (plain[:, -4:] == torch.tensor([1.0, 0.0, 0.0, 0.0])).all()
     assert (seen[:, :-5] == plain[:, :-5]).all()  # the rest is the same state
-

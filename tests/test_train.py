@@ -316,13 +316,9 @@ def test_max_noise_std_caps_the_exploration_noise_of_an_init_run(trained, tmp_pa
 def test_an_exported_policy_becomes_an_init_checkpoint(trained, tmp_path):
     """tools/checkpoint_from_policy.py: the exported policy's actor (normalizer and MLP) comes back as the
     checkpoint's actor, the std as given, the critic the donor's; training then starts from it."""
-    import importlib.util
-    from pathlib import Path
+    from conftest import load_tool
 
-    tool = Path(__file__).parents[1] / "tools" / "checkpoint_from_policy.py"
-    spec = importlib.util.spec_from_file_location("cfp", tool)
-    cfp = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(cfp)
+    cfp = load_tool("checkpoint_from_policy")
     root, _ = trained
     run = root / "proactive"
     ckpt = cfp.convert(str(run / "policy.pt"), str(run / "latest.pt"), 0.2)

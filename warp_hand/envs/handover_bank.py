@@ -118,9 +118,10 @@ def load(path: str, num_shapes: int = 4) -> dict[str, np.ndarray]:
     has_path = {"palm_vel" in b for b in banks}
     if len(has_path) > 1:
         raise BankError(f"handover banks {path!r}: some have the wrist's path and some not")
-    keys = [*KEYS, *(PATH_KEYS if has_path.pop() else ())]
+    with_path = has_path.pop()
+    keys = [*KEYS, *(PATH_KEYS if with_path else ())]
     joined = {"version": np.int64(FORMAT)}
-    if "palm_vel" in keys:
+    if with_path:
         steps = {b["wrist_path_pos"].shape[1] for b in banks}
         dts = {float(b["path_dt"]) for b in banks}
         if len(steps) > 1 or len(dts) > 1:
