@@ -10,8 +10,8 @@
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default (session 20): the shipped soft brain's checkpoint, reports/cpu-2026-12-18/checkpoints/
-#            proactive_soft_both512_seed0_53.pt, trained on on the recorded hand-overs with the wrist on its recorded
+#            default (session 22): the shipped soft brain's checkpoint, reports/cpu-2026-12-18/checkpoints/
+#            proactive_soft_both1024_seed2_27.pt, trained on on the recorded hand-overs with the wrist on its recorded
 #            path at learning rate 1e-4, on its own two banks (proactive_bank_path_both.json) and on session 19's
 #            alone (proactive_bank_path_tips.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
@@ -24,7 +24,7 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/cpu-2026-12-18/checkpoints/proactive_soft_both512_seed0_53.pt}
+INIT=${INIT:-reports/cpu-2026-12-18/checkpoints/proactive_soft_both1024_seed2_27.pt}
 CFG=${CFG:-train/configs/proactive_bank_path_both.json}
 ARMS=${ARMS:-both:train/configs/proactive_bank_path_both.json:$INIT tips:train/configs/proactive_bank_path_tips.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
