@@ -224,6 +224,12 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         from warp_hand.envs.handover_bank import load as load_bank
 
         load_bank(cfg.env["handover_bank"])  # a bad bank is an error before anything is written
+    if learner == "reactive" and cfg.env and cfg.env.get("handover_model_bonus"):
+        from warp_hand.handover_model import HandoverModel
+
+        if not cfg.env.get("handover_model"):
+            raise ValueError(f"config file {config!r}, \"env\": handover_model_bonus needs handover_model")
+        HandoverModel(cfg.env["handover_model"])  # likewise a bad model file
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):

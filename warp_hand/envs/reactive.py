@@ -44,7 +44,7 @@ from ..scenarios import PALM_CENTRE
 from .common import BatchedVecEnv
 from .settings import NON_NEGATIVE, POSITIVE, RANGE, Limit
 
-TERMS = ("disp", "route", "forward", "palm_hit", "pos")
+TERMS = ("disp", "route", "forward", "palm_hit", "pos", "handover")
 ROUTE_POINTS = 5
 
 
@@ -119,6 +119,14 @@ class ReactiveConfig:
     u > 0 towards the fingertips): all of it for an object sliding towards the fingertips, half head-on or
     sideways, none towards the wrist. A scripted grasp holds none of the arrivals that move towards the wrist, and
     the shipped reactive brain hands over 65-67% of its objects so (TRAINING.md)."""
+    handover_model: str = ""
+    """Ours (session 22; "": off): a warp_hand.handover_model file, P(held | the state at the hand-over) fitted to
+    a bank's recorded hand-overs and their outcomes. The first step that brings the object within
+    handover_distance of the palm centre pays handover_model_bonus x P(held) (the "handover" term), so the arm
+    learns to make the hand-overs the proactive brain holds."""
+    handover_model_bonus: float = 0.0
+    handover_distance: float = 0.24
+    """[m]: where the pipeline's heuristic meta brain starts the proactive brain (the shipped brain's 24 cm)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
     palm_half: tuple[float, float, float] = (0.045, 0.05, 0.02)
     """Half extents of the simple hand collider, a plate centred on the palm [m]."""
@@ -131,7 +139,8 @@ class ReactiveConfig:
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
         "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
         "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
-        "hit_aim_bonus": NON_NEGATIVE, "hit_tips_bonus": NON_NEGATIVE,
+        "hit_aim_bonus": NON_NEGATIVE, "hit_tips_bonus": NON_NEGATIVE, "handover_model_bonus": NON_NEGATIVE,
+        "handover_distance": POSITIVE,
         "palm_half": POSITIVE,
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
@@ -170,6 +179,13 @@ class ReactiveEnv(BatchedVecEnv):
         self.target = torch.zeros(n, 3, device=self.device)  # the point in reach each throw passes through
         self.max_dist = torch.ones(n, device=self.device)
         self._steps_t = torch.zeros(n, dtype=torch.long, device=self.device)
+        self._handed_over = torch.zeros(n, dtype=torch.bool, device=self.device)
+        self.handover_model = None
+        if c.handover_model_bonus:
+            if not c.handover_model:
+                raise ValueError("handover_model_bonus needs handover_model, the model file it pays by")
+            from warp_hand.handover_model import HandoverModel
+            self.handover_model = HandoverModel(c.handover_model, str(self.device))
         self.gen = torch.Generator(device=self.device).manual_seed(c.seed)
         self.set_shapes(c.shapes)
         self.obs_dim = self.obs_size()
@@ -224,7 +240,17 @@ class ReactiveEnv(BatchedVecEnv):
         if c.hit_tips_bonus:
             u = (v_rel * self._wrist_R[:, :, 1]).sum(dim=1) / self.hit_rel_speed.clamp(min=1e-9)
             hit_value = hit_value + c.hit_tips_bonus * terms[:, 2] * ((u + 0.3) / 0.6).clamp(0.0, 1.0)
-        reward = w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
+        r_handover = torch.zeros(self.num_envs, device=self.device)
+        if self.handover_model is not None:
+            new = ~self._handed_over & ((self.obj_pos - palm).norm(dim=1) < c.handover_distance)
+            if new.any():
+                p = self.handover_model(self.obj_pos - palm, v_rel, (palm - palm_old) / self.dt, self._wrist_R,
+                                        self.shape)
+                r_handover = torch.where(new, p, r_handover)
+            self._handed_over |= new
+        terms = torch.cat([terms, r_handover[:, None]], dim=1)
+        reward = (w[0] * terms[:, 0] + w[1] * terms[:, 1] + w[2] * terms[:, 2] + hit_value * terms[:, 3] + terms[:, 4]
+                  + c.handover_model_bonus * r_handover)
         terminated = (terms[:, 3] != 0) | (terms[:, 4] != 0)
         return self._finish_step(reward, terms, TERMS, terminated, {"palm_hit": terms[:, 3] > 0})
 
@@ -332,6 +358,7 @@ class ReactiveEnv(BatchedVecEnv):
         u = lambda *s: torch.rand(*s, generator=g, device=dev)  # noqa: E731
         self.q[mask] = torch.deg2rad(torch.tensor(c.start_pose_deg, device=dev))
         self._steps_t[mask] = 0
+        self._handed_over[mask] = False
         self.shape[mask] = self._allowed[(u(n) * len(self._allowed)).long().clamp(max=len(self._allowed) - 1)]
         # a catchable target in reach, not at the character's bottom left (+x is its left)
         target = torch.zeros(n, 3, device=dev)

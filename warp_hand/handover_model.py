@@ -1,0 +1,133 @@
+"""A learned guess of whether a hand-over will be held: P(held | the state at the hand-over), fitted to the
+recorded hand-overs of a bank (handover_bank: each entry's state and whether the pipeline held it) and used by the
+reactive environment as a reward for the hand-overs it makes (ReactiveConfig.handover_model_bonus).
+
+The features are those of the hand's frame (x toward the thumb, y along the fingers, z out of the palm), so that the
+same numbers come from a bank entry and from the reactive environment's state:
+the object's position and velocity relative to the palm centre, the palm's own velocity, world-up, the shape.
+
+    python -m warp_hand.handover_model BANK[:BANK...] OUT.pt [--hidden 64] [--seed 0] [--holdout BANK]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+import torch
+
+from warp_hand.envs.reactive import quat_matrix
+
+NUM_FEATURES = 16
+FORMAT = 1
+
+
+def features(rel_pos, rel_vel, palm_vel, R, shape) -> torch.Tensor:
+    """(n, 16): rel_pos, rel_vel, palm_vel (world, (n, 3)) in the hand frame of the rotations R (n, 3, 3; columns
+    the hand's axes in the world), world-up in that frame and the shape one-hot (shape (n,) ints 0-3). Positions
+    in decimetres, velocities in 5 m/s, so every feature is of order one."""
+    to_hand = lambda v: (v[:, None] @ R)[:, 0]  # noqa: E731
+    onehot = torch.nn.functional.one_hot(shape.long(), 4).to(R.dtype)
+    return torch.cat([to_hand(rel_pos) * 10.0, to_hand(rel_vel) / 5.0, R[:, 1, :], onehot,
+                      to_hand(palm_vel) / 5.0], dim=1)
+
+
+def bank_features(bank: dict) -> tuple[torch.Tensor, torch.Tensor]:
+    """Features and held labels (float) of a loaded bank (handover_bank.load: numpy arrays by key). A bank
+    without the wrist's path was recorded with the arm stopped at the hand-over: its palm velocity is zero."""
+    t = {k: torch.as_tensor(np.asarray(bank[k])) for k in ("wrist_rot", "rel_pos", "rel_vel", "shape")}
+    n = len(t["shape"])
+    t["palm_vel"] = torch.as_tensor(np.asarray(bank["palm_vel"])) if "palm_vel" in bank else torch.zeros(n, 3)
+    R = quat_matrix(t["wrist_rot"].float())
+    x = features(t["rel_pos"].float(), t["rel_vel"].float(), t["palm_vel"].float(), R, t["shape"].reshape(-1))
+    return x, torch.as_tensor(np.asarray(bank["held"])).float()
+
+
+def network(hidden: int) -> torch.nn.Module:
+    return torch.nn.Sequential(torch.nn.Linear(NUM_FEATURES, hidden), torch.nn.Tanh(), torch.nn.Linear(hidden, hidden),
+                               torch.nn.Tanh(), torch.nn.Linear(hidden, 1))
+
+
+def fit(x: torch.Tensor, y: torch.Tensor, hidden: int = 64, seed: int = 0, iterations: int = 2000) -> torch.nn.Module:
+    """Full-batch Adam on the logistic loss (a few thousand entries: seconds on one core)."""
+    torch.manual_seed(seed)
+    net = network(hidden)
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3, weight_decay=1e-4)
+    for _ in range(iterations):
+        loss = torch.nn.functional.binary_cross_entropy_with_logits(net(x)[:, 0], y)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    return net
+
+
+def auc(score: torch.Tensor, y: torch.Tensor) -> float:
+    """Area under the ROC curve: the chance that a held entry scores above a dropped one (ties count half)."""
+    pos, neg = score[y > 0.5], score[y <= 0.5]
+    if len(pos) == 0 or len(neg) == 0:
+        return float("nan")
+    diff = pos[:, None] - neg[None, :]
+    return float(((diff > 0).float() + 0.5 * (diff == 0).float()).mean())
+
+
+class HandoverModel:
+    """A fitted model on a device: __call__(rel_pos, rel_vel, palm_vel, R, shape) -> P(held) (n,)."""
+
+    def __init__(self, path: str, device: str = "cpu"):
+        from warp_hand.envs.handover_bank import resolve
+
+        try:  # "assets/..." also from an installed package, as the banks
+            ck = torch.load(resolve(path), map_location="cpu", weights_only=True)
+        except FileNotFoundError:
+            raise ValueError(f"handover model {path!r} not found") from None
+        except Exception as e:  # a truncated or foreign file
+            raise ValueError(f"handover model {path!r} cannot be read: {e}") from None
+        if not isinstance(ck, dict) or ck.get("format") != FORMAT or "state_dict" not in ck:
+            raise ValueError(f"handover model {path!r} is not a warp_hand.handover_model file of format {FORMAT}")
+        self.net = network(int(ck["hidden"]))
+        self.net.load_state_dict(ck["state_dict"])
+        self.net.to(device).eval()
+        self.info = {k: v for k, v in ck.items() if k != "state_dict"}
+
+    @torch.no_grad()
+    def __call__(self, rel_pos, rel_vel, palm_vel, R, shape) -> torch.Tensor:
+        return torch.sigmoid(self.net(features(rel_pos, rel_vel, palm_vel, R, shape))[:, 0])
+
+
+def save(net: torch.nn.Module, hidden: int, path: str, **info) -> None:
+    """Write a fitted model through a temporary file beside `path` and a rename: never half a file."""
+    tmp = f"{path}.part"
+    torch.save({"format": FORMAT, "hidden": hidden, "state_dict": net.state_dict(), **info}, tmp)
+    os.replace(tmp, path)
+
+
+def main(argv=None) -> int:
+    from warp_hand.envs import handover_bank
+
+    p = argparse.ArgumentParser(prog="python -m warp_hand.handover_model", description=__doc__.split("\n\n")[0])
+    p.add_argument("bank", help="bank file(s) to fit, joined with ':'")
+    p.add_argument("out", help="model file to write (.pt)")
+    p.add_argument("--hidden", type=int, default=64)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--holdout", help="a bank to report the fit's AUC on (not fitted)")
+    a = p.parse_args(argv)
+    try:
+        x, y = bank_features(handover_bank.load(a.bank))
+        hold = bank_features(handover_bank.load(a.holdout)) if a.holdout else None
+    except (OSError, ValueError, KeyError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    net = fit(x, y, a.hidden, a.seed)
+    with torch.no_grad():
+        report = {"bank": a.bank, "entries": len(y), "held": float(y.mean()), "auc_fit": auc(net(x)[:, 0], y)}
+        if hold is not None:
+            report.update(holdout=a.holdout, auc_holdout=auc(net(hold[0])[:, 0], hold[1]))
+    save(net, a.hidden, a.out, **report)
+    print(report)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
