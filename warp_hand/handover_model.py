@@ -113,6 +113,8 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--holdout", help="a bank to report the fit's AUC on (not fitted)")
     a = p.parse_args(argv)
+    if a.hidden < 1:
+        p.error(f"--hidden must be >= 1, not {a.hidden}")
     try:
         x, y = bank_features(handover_bank.load(a.bank))
         hold = bank_features(handover_bank.load(a.holdout)) if a.holdout else None
