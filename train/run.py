@@ -224,12 +224,13 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         from warp_hand.envs.handover_bank import load as load_bank
 
         load_bank(cfg.env["handover_bank"])  # a bad bank is an error before anything is written
-    if learner == "reactive" and cfg.env and cfg.env.get("handover_model_bonus"):
-        from warp_hand.handover_model import HandoverModel
+    if learner == "reactive" and cfg.env:
+        from warp_hand.handover_model import for_settings
 
-        if not cfg.env.get("handover_model"):
-            raise ValueError(f"config file {config!r}, \"env\": handover_model_bonus needs handover_model")
-        HandoverModel(cfg.env["handover_model"])  # likewise a bad model file
+        try:  # likewise a bonus without a model, or a bad model file
+            for_settings(cfg.env.get("handover_model", ""), cfg.env.get("handover_model_bonus", 0.0))
+        except ValueError as exc:
+            raise ValueError(f"config file {config!r}, \"env\": {exc}") from None
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     if not os.access(out_dir, os.W_OK):

@@ -96,6 +96,16 @@ class HandoverModel:
         return torch.sigmoid(self.net(features(rel_pos, rel_vel, palm_vel, R, shape))[:, 0])
 
 
+def for_settings(path: str, bonus: float, device: str = "cpu") -> HandoverModel | None:
+    """The model a reactive config pays by (ReactiveConfig.handover_model, handover_model_bonus): None where the
+    bonus is 0; a ValueError where a bonus has no model file, or the file is missing or not a model."""
+    if not bonus:
+        return None
+    if not path:
+        raise ValueError("handover_model_bonus needs handover_model, the model file it pays by")
+    return HandoverModel(path, device)
+
+
 def save(net: torch.nn.Module, hidden: int, path: str, **info) -> None:
     """Write a fitted model through a temporary file beside `path` and a rename: never half a file."""
     tmp = f"{path}.part"

@@ -180,12 +180,9 @@ class ReactiveEnv(BatchedVecEnv):
         self.max_dist = torch.ones(n, device=self.device)
         self._steps_t = torch.zeros(n, dtype=torch.long, device=self.device)
         self._handed_over = torch.zeros(n, dtype=torch.bool, device=self.device)
-        self.handover_model = None
-        if c.handover_model_bonus:
-            if not c.handover_model:
-                raise ValueError("handover_model_bonus needs handover_model, the model file it pays by")
-            from warp_hand.handover_model import HandoverModel
-            self.handover_model = HandoverModel(c.handover_model, str(self.device))
+        from warp_hand.handover_model import for_settings
+
+        self.handover_model = for_settings(c.handover_model, c.handover_model_bonus, str(self.device))
         self.gen = torch.Generator(device=self.device).manual_seed(c.seed)
         self.set_shapes(c.shapes)
         self.obs_dim = self.obs_size()
@@ -226,7 +223,8 @@ class ReactiveEnv(BatchedVecEnv):
         hit_value = c.palm_hit_reward + c.hit_forward_bonus * terms[:, 2]
         if c.hit_centre_bonus:
             hit_value = hit_value + c.hit_centre_bonus * (1.0 - self.hit_offset() / 0.08).clamp(min=0.0)
-        v_rel = self.obj_vel - (palm - palm_old) / self.dt
+        palm_vel = (palm - palm_old) / self.dt
+        v_rel = self.obj_vel - palm_vel
         self.hit_rel_speed = v_rel.norm(dim=1)
         if c.hit_slow_bonus:
             hit_value = hit_value + c.hit_slow_bonus * (1.0 - self.hit_rel_speed / c.hit_slow_speed).clamp(min=0.0)
@@ -242,10 +240,10 @@ class ReactiveEnv(BatchedVecEnv):
             hit_value = hit_value + c.hit_tips_bonus * terms[:, 2] * ((u + 0.3) / 0.6).clamp(0.0, 1.0)
         r_handover = torch.zeros(self.num_envs, device=self.device)
         if self.handover_model is not None:
-            new = ~self._handed_over & ((self.obj_pos - palm).norm(dim=1) < c.handover_distance)
+            rel = self.obj_pos - palm
+            new = ~self._handed_over & (rel.norm(dim=1) < c.handover_distance)
             if new.any():
-                p = self.handover_model(self.obj_pos - palm, v_rel, (palm - palm_old) / self.dt, self._wrist_R,
-                                        self.shape)
+                p = self.handover_model(rel, v_rel, palm_vel, self._wrist_R, self.shape)
                 r_handover = torch.where(new, p, r_handover)
             self._handed_over |= new
         terms = torch.cat([terms, r_handover[:, None]], dim=1)
