@@ -119,3 +119,41 @@ def test_train_checks_the_model_before_it_writes_anything(tmp_path):
         with pytest.raises(ValueError, match=message):
             train("reactive", str(tmp_path / "out"), num_envs=2, max_iterations=1, progress=False, config=str(cfg))
         assert not (tmp_path / "out").exists()
+
+
+def test_the_support_weight_is_one_among_the_fitting_data_and_zero_far_outside_it(tmp_path):
+    """Fitting entries of one shape with the hand-frame velocities bunched near the fingertip direction: an entry
+    of a held-out draw from the same distribution weighs 1 nearly always; the same entries with the relative
+    position moved 12 standard deviations out (a pose the data never saw) weigh 0, and P x weight is then 0 where P
+    alone is not. A model saved with its support keeps it; asking a format-1 file for one is a clear error."""
+    rule = lambda x: (x[:, 4] > 0).numpy()  # noqa: E731
+    x, y = hm.bank_features(synthetic_bank(600, 5, rule))
+    xt, _ = hm.bank_features(synthetic_bank(300, 6, rule))
+    s = hm.Support.of(x)
+    assert s.radius > 0 and s.points.shape == x.shape
+    assert float((s.weight(xt) == 1.0).float().mean()) > 0.85  # a radius at the 95% quantile, about 95% inside
+    far = xt.clone()
+    far[:, 0:3] += 12.0 * s.std[0:3]
+    assert float(s.weight(far).max()) == 0.0
+    net = hm.fit(x, y, hidden=8, iterations=50)
+    hm.save(net, 8, str(tmp_path / "m.pt"), s)
+    m, plain = hm.HandoverModel(str(tmp_path / "m.pt"), support=True), hm.HandoverModel(str(tmp_path / "m.pt"))
+    assert m.support.radius == pytest.approx(s.radius)
+    b = synthetic_bank(40, 7, rule)
+    from warp_hand.envs.reactive import quat_matrix
+
+    R = quat_matrix(torch.as_tensor(b["wrist_rot"]))
+    rest = (torch.as_tensor(b["rel_vel"]), torch.as_tensor(b["palm_vel"]), R, torch.as_tensor(b["shape"]))
+    near, out = torch.as_tensor(b["rel_pos"]), torch.as_tensor(b["rel_pos"]) + 5.0  # 5 m off in every axis
+    assert torch.allclose(m(near, *rest), plain(near, *rest) * s.weight(hm.features(near, *rest)))
+    assert float(m(near, *rest).mean()) > 0.8 * float(plain(near, *rest).mean())
+    assert float(plain(out, *rest).min()) > 0.0 and float(m(out, *rest).max()) == 0.0
+    torch.save({"format": 1, "hidden": 8, "state_dict": net.state_dict()}, tmp_path / "old.pt")
+    assert hm.HandoverModel(str(tmp_path / "old.pt")).support is None
+    with pytest.raises(ValueError, match="no support"):
+        hm.HandoverModel(str(tmp_path / "old.pt"), support=True)
+    with pytest.raises(ValueError, match="no support"):
+        ReactiveEnv(1, "cpu", ReactiveConfig(handover_model=str(tmp_path / "old.pt"), handover_model_bonus=5.0,
+                                             handover_model_support=True))
+    with pytest.raises(ValueError, match="more than"):
+        hm.Support.of(x[:5])

@@ -28,7 +28,7 @@ INIT=${INIT:-reports/cpu-2026-12-18/checkpoints/proactive_soft_both1024_seed2_27
 CFG=${CFG:-train/configs/proactive_bank_path_both.json}
 ARMS=${ARMS:-both:train/configs/proactive_bank_path_both.json:$INIT tips:train/configs/proactive_bank_path_tips.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
-wh() { python -c "import sys; from warp_hand.cli import main; sys.exit(main())" "$@"; }
+WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do
   case $stage in
   setup)
@@ -46,12 +46,12 @@ wp.synchronize(); t = time.perf_counter()
 for _ in range(20): wp.copy(b, a)
 wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) / 1e9)" > "$OUT/copy_bw.txt" 2>&1
     tail -n 1 "$OUT/copy_bw.txt"
-    timeout 150 wh bench --device cuda --soft --envs 1024,4096,8192,16384 --json "$OUT/bench_soft.json" \
+    timeout 150 "${WH[@]}" bench --device cuda --soft --envs 1024,4096,8192,16384 --json "$OUT/bench_soft.json" \
       > "$OUT/bench_soft.txt" 2>&1; grep -v '^Warp\|^Module' "$OUT/bench_soft.txt" | tail -8
-    timeout 60 wh bench --device cuda --envs 8192 --json "$OUT/bench_skeleton.json" > "$OUT/bench_skeleton.txt" 2>&1
+    timeout 60 "${WH[@]}" bench --device cuda --envs 8192 --json "$OUT/bench_skeleton.json" > "$OUT/bench_skeleton.txt" 2>&1
     grep -v '^Warp\|^Module' "$OUT/bench_skeleton.txt" | tail -3 ;;
   longrun)
-    timeout 150 wh longrun --device cuda --num-envs 4096 --energy-every 5 --json "$OUT/longrun.json" --no-progress \
+    timeout 150 "${WH[@]}" longrun --device cuda --num-envs 4096 --energy-every 5 --json "$OUT/longrun.json" --no-progress \
       > "$OUT/longrun.txt" 2>&1; tail -n 5 "$OUT/longrun.txt" ;;
   profile)
     for name in untrained trained trained_tb; do  # trained_tb: with rsl-rl's TensorBoard logger on, as in training
@@ -60,7 +60,7 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
         --json "$OUT/profile_8192_$name.json" > "$OUT/profile_8192_$name.txt" 2>&1
       echo "$name: $(head -1 "$OUT/profile_8192_$name.txt")"; pack
     done
-    timeout 150 wh train proactive --device cuda --hand soft --num-envs 8192 --max-iterations 20 --init "$INIT" \
+    timeout 150 "${WH[@]}" train proactive --device cuda --hand soft --num-envs 8192 --max-iterations 20 --init "$INIT" \
       --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
     grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run

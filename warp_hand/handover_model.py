@@ -6,6 +6,13 @@ The features are those of the hand's frame (x toward the thumb, y along the fing
 same numbers come from a bank entry and from the reactive environment's state:
 the object's position and velocity relative to the palm centre, the palm's own velocity, world-up, the shape.
 
+A file of format 2 also keeps its fitting data's support (session 24): the features of the entries it was fitted
+to, standardized, and the distance from each to its K-th nearest other entry. support_weight(x) is 1 for a state
+no further from its K-th nearest fitting entry than SUPPORT_QUANTILE of the fitting entries are, and falls
+linearly to 0 at twice that distance. Paid as P x weight (ReactiveConfig.handover_model_support), the guess
+pays nothing for a state the bank never saw, where it extrapolates: a reactive brain that turned the hand into
+such a pose was rated 0.64 by the guess and had 21.7% of its hand-overs held (TRAINING.md, sessions 23-24).
+
     python -m warp_hand.handover_model BANK[:BANK...] OUT.pt [--hidden 64] [--seed 0] [--holdout BANK]
 """
 
@@ -21,7 +28,11 @@ import torch
 from warp_hand.envs.reactive import quat_matrix
 
 NUM_FEATURES = 16
-FORMAT = 1
+FORMAT = 2
+READABLE = (1, 2)
+"""Format 1 (session 22): the network alone, no support."""
+SUPPORT_K = 10
+SUPPORT_QUANTILE = 0.95
 
 
 def features(rel_pos, rel_vel, palm_vel, R, shape) -> torch.Tensor:
@@ -63,6 +74,40 @@ def fit(x: torch.Tensor, y: torch.Tensor, hidden: int = 64, seed: int = 0, itera
     return net
 
 
+class Support:
+    """Where the fitting data lies: support_weight(x) (n,) in [0, 1] (module docstring)."""
+
+    def __init__(self, mean: torch.Tensor, std: torch.Tensor, points: torch.Tensor, radius: float, k: int):
+        self.mean, self.std, self.points, self.radius, self.k = mean, std, points, float(radius), int(k)
+
+    @classmethod
+    def of(cls, x: torch.Tensor, k: int = SUPPORT_K, quantile: float = SUPPORT_QUANTILE) -> Support:
+        """The support of fitting features x (n, NUM_FEATURES), n > k: radius the quantile of each entry's
+        distance to its k-th nearest other entry (in standard deviations of each feature)."""
+        if len(x) <= k:
+            raise ValueError(f"a support needs more than {k} entries, not {len(x)}")
+        mean, std = x.mean(0), x.std(0).clamp(min=1e-3)
+        z = (x - mean) / std
+        d = torch.cdist(z, z)
+        d.fill_diagonal_(float("inf"))
+        radius = float(d.topk(k, dim=1, largest=False).values[:, -1].quantile(quantile))
+        return cls(mean, std, z, radius, k)
+
+    def to(self, device) -> Support:
+        return Support(self.mean.to(device), self.std.to(device), self.points.to(device), self.radius, self.k)
+
+    def distance(self, x: torch.Tensor) -> torch.Tensor:
+        """(n,): each row's distance to its k-th nearest fitting entry."""
+        d = torch.cdist((x - self.mean) / self.std, self.points)
+        return d.topk(self.k, dim=1, largest=False).values[:, -1]
+
+    def weight(self, x: torch.Tensor) -> torch.Tensor:
+        return (2.0 - self.distance(x) / self.radius).clamp(0.0, 1.0)
+
+    def state(self) -> dict:
+        return {"mean": self.mean, "std": self.std, "points": self.points, "radius": self.radius, "k": self.k}
+
+
 def auc(score: torch.Tensor, y: torch.Tensor) -> float:
     """Area under the ROC curve: the chance that a held entry scores above a dropped one (ties count half)."""
     pos, neg = score[y > 0.5], score[y <= 0.5]
@@ -73,9 +118,10 @@ def auc(score: torch.Tensor, y: torch.Tensor) -> float:
 
 
 class HandoverModel:
-    """A fitted model on a device: __call__(rel_pos, rel_vel, palm_vel, R, shape) -> P(held) (n,)."""
+    """A fitted model on a device: __call__(rel_pos, rel_vel, palm_vel, R, shape) -> P(held) (n,), times the
+    support weight where `support` (a format-2 file)."""
 
-    def __init__(self, path: str, device: str = "cpu"):
+    def __init__(self, path: str, device: str = "cpu", support: bool = False):
         from warp_hand.envs.handover_bank import resolve
 
         try:  # "assets/..." also from an installed package, as the banks
@@ -84,32 +130,44 @@ class HandoverModel:
             raise ValueError(f"handover model {path!r} not found") from None
         except Exception as e:  # a truncated or foreign file
             raise ValueError(f"handover model {path!r} cannot be read: {e}") from None
-        if not isinstance(ck, dict) or ck.get("format") != FORMAT or "state_dict" not in ck:
-            raise ValueError(f"handover model {path!r} is not a warp_hand.handover_model file of format {FORMAT}")
+        if not isinstance(ck, dict) or ck.get("format") not in READABLE or "state_dict" not in ck:
+            raise ValueError(f"handover model {path!r} is not a warp_hand.handover_model file of format "
+                             f"{' or '.join(map(str, READABLE))}")
         self.net = network(int(ck["hidden"]))
         self.net.load_state_dict(ck["state_dict"])
         self.net.to(device).eval()
-        self.info = {k: v for k, v in ck.items() if k != "state_dict"}
+        self.support = None
+        if support:
+            if "support" not in ck:
+                raise ValueError(f"handover model {path!r} (format {ck['format']}) keeps no support of its fitting "
+                                 f"data: refit it (python -m warp_hand.handover_model) for handover_model_support")
+            self.support = Support(**ck["support"]).to(device)
+        self.info = {k: v for k, v in ck.items() if k not in ("state_dict", "support")}
 
     @torch.no_grad()
     def __call__(self, rel_pos, rel_vel, palm_vel, R, shape) -> torch.Tensor:
-        return torch.sigmoid(self.net(features(rel_pos, rel_vel, palm_vel, R, shape))[:, 0])
+        x = features(rel_pos, rel_vel, palm_vel, R, shape)
+        p = torch.sigmoid(self.net(x)[:, 0])
+        return p if self.support is None else p * self.support.weight(x)
 
 
-def for_settings(path: str, bonus: float, device: str = "cpu") -> HandoverModel | None:
-    """The model a reactive config pays by (ReactiveConfig.handover_model, handover_model_bonus): None where the
-    bonus is 0; a ValueError where a bonus has no model file, or the file is missing or not a model."""
+def for_settings(path: str, bonus: float, device: str = "cpu", support: bool = False) -> HandoverModel | None:
+    """The model a reactive config pays by (ReactiveConfig.handover_model, handover_model_bonus,
+    handover_model_support): None where the bonus is 0; a ValueError where a bonus has no model file, or the file
+    is missing or not a model, or keeps no support where one is asked for."""
     if not bonus:
         return None
     if not path:
         raise ValueError("handover_model_bonus needs handover_model, the model file it pays by")
-    return HandoverModel(path, device)
+    return HandoverModel(path, device, support)
 
 
-def save(net: torch.nn.Module, hidden: int, path: str, **info) -> None:
-    """Write a fitted model through a temporary file beside `path` and a rename: never half a file."""
+def save(net: torch.nn.Module, hidden: int, path: str, support: Support | None = None, **info) -> None:
+    """Write a fitted model (and the support of its fitting data) through a temporary file beside `path` and a
+    rename: never half a file."""
     tmp = f"{path}.part"
-    torch.save({"format": FORMAT, "hidden": hidden, "state_dict": net.state_dict(), **info}, tmp)
+    extra = {"support": support.state()} if support is not None else {}
+    torch.save({"format": FORMAT, "hidden": hidden, "state_dict": net.state_dict(), **extra, **info}, tmp)
     os.replace(tmp, path)
 
 
@@ -131,12 +189,19 @@ def main(argv=None) -> int:
     except (OSError, ValueError, KeyError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if len(y) <= SUPPORT_K:
+        print(f"error: {a.bank!r} holds {len(y)} entries; a fit needs more than {SUPPORT_K}", file=sys.stderr)
+        return 2
     net = fit(x, y, a.hidden, a.seed)
+    support = Support.of(x)
     with torch.no_grad():
-        report = {"bank": a.bank, "entries": len(y), "held": float(y.mean()), "auc_fit": auc(net(x)[:, 0], y)}
+        report = {"bank": a.bank, "entries": len(y), "held": float(y.mean()), "auc_fit": auc(net(x)[:, 0], y),
+                  "support_radius": support.radius}
         if hold is not None:
-            report.update(holdout=a.holdout, auc_holdout=auc(net(hold[0])[:, 0], hold[1]))
-    save(net, a.hidden, a.out, **report)
+            far = support.distance(hold[0]) > support.radius
+            report.update(holdout=a.holdout, auc_holdout=auc(net(hold[0])[:, 0], hold[1]),
+                          holdout_outside_support=float(far.float().mean()))
+    save(net, a.hidden, a.out, support, **report)
     print(report)
     return 0
 

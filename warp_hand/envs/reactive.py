@@ -125,6 +125,10 @@ class ReactiveConfig:
     handover_distance of the palm centre pays handover_model_bonus x P(held) (the "handover" term), so the arm
     learns to make the hand-overs the proactive brain holds."""
     handover_model_bonus: float = 0.0
+    handover_model_support: bool = False
+    """Ours (session 24): pay P(held) x the model's support weight (warp_hand.handover_model: 1 inside the states
+    the model was fitted to, 0 far outside them), so that a pose the bank never saw earns nothing; the model file
+    must be of format 2."""
     handover_distance: float = 0.24
     """[m]: where the pipeline's heuristic meta brain starts the proactive brain (the shipped brain's 24 cm)."""
     joint_weights: tuple[float, float, float] = (2.0, 0.7, 0.3)
@@ -182,7 +186,8 @@ class ReactiveEnv(BatchedVecEnv):
         self._handed_over = torch.zeros(n, dtype=torch.bool, device=self.device)
         from warp_hand.handover_model import for_settings
 
-        self.handover_model = for_settings(c.handover_model, c.handover_model_bonus, str(self.device))
+        self.handover_model = for_settings(c.handover_model, c.handover_model_bonus, str(self.device),
+                                           c.handover_model_support)
         self.gen = torch.Generator(device=self.device).manual_seed(c.seed)
         self.set_shapes(c.shapes)
         self.obs_dim = self.obs_size()
