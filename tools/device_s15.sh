@@ -10,10 +10,10 @@
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default (session 22): the shipped soft brain's checkpoint, reports/cpu-2026-12-18/checkpoints/
-#            proactive_soft_both1024_seed2_27.pt, trained on on the recorded hand-overs with the wrist on its recorded
-#            path at learning rate 1e-4, on its own two banks (proactive_bank_path_both.json) and on session 19's
-#            alone (proactive_bank_path_tips.json)), then each
+#            default (session 24): the shipped soft brain's checkpoint, reports/gpu-2026-12-20/checkpoints/
+#            proactive_soft_cur4096_230.pt, trained further on the recorded hand-overs with the wrist on its recorded
+#            path at learning rate 1e-4, on its own three banks (proactive_bank_path_cur.json), and on the two older
+#            ones alone (proactive_bank_path_both.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
@@ -24,9 +24,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/cpu-2026-12-18/checkpoints/proactive_soft_both1024_seed2_27.pt}
-CFG=${CFG:-train/configs/proactive_bank_path_both.json}
-ARMS=${ARMS:-both:train/configs/proactive_bank_path_both.json:$INIT tips:train/configs/proactive_bank_path_tips.json:$INIT}
+INIT=${INIT:-reports/gpu-2026-12-20/checkpoints/proactive_soft_cur4096_230.pt}
+CFG=${CFG:-train/configs/proactive_bank_path_cur.json}
+ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT both:train/configs/proactive_bank_path_both.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do
