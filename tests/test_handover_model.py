@@ -66,6 +66,9 @@ def test_the_command_fits_a_bank_and_names_a_missing_one(tmp_path, capsys):
     assert hm.HandoverModel(str(tmp_path / "m.pt")).info["entries"] == 200
     assert hm.main([str(tmp_path / "none.npz"), str(tmp_path / "m2.pt")]) == 2
     assert "none.npz" in capsys.readouterr().err and not (tmp_path / "m2.pt").exists()
+    handover_bank.save(str(tmp_path / "few.npz"), {k: v[:5] for k, v in bank.items()})
+    assert hm.main([str(tmp_path / "few.npz"), str(tmp_path / "m4.pt")]) == 2  # too few entries for a support
+    assert "more than" in capsys.readouterr().err and not (tmp_path / "m4.pt").exists()
     with pytest.raises(SystemExit) as exit_info:
         hm.main([str(tmp_path / "b.npz"), str(tmp_path / "m3.pt"), "--hidden", "0"])
     assert exit_info.value.code == 2 and "--hidden" in capsys.readouterr().err

@@ -7,7 +7,7 @@ same numbers come from a bank entry and from the reactive environment's state:
 the object's position and velocity relative to the palm centre, the palm's own velocity, world-up, the shape.
 
 A file of format 2 also keeps its fitting data's support (session 24): the features of the entries it was fitted
-to, standardized, and the distance from each to its K-th nearest other entry. support_weight(x) is 1 for a state
+to, standardized, and the distance from each to its K-th nearest other entry. Support.weight(x) is 1 for a state
 no further from its K-th nearest fitting entry than SUPPORT_QUANTILE of the fitting entries are, and falls
 linearly to 0 at twice that distance. Paid as P x weight (ReactiveConfig.handover_model_support), the guess
 pays nothing for a state the bank never saw, where it extrapolates: a reactive brain that turned the hand into
@@ -75,7 +75,7 @@ def fit(x: torch.Tensor, y: torch.Tensor, hidden: int = 64, seed: int = 0, itera
 
 
 class Support:
-    """Where the fitting data lies: support_weight(x) (n,) in [0, 1] (module docstring)."""
+    """Where the fitting data lies: weight(x) (n,) in [0, 1] (module docstring)."""
 
     def __init__(self, mean: torch.Tensor, std: torch.Tensor, points: torch.Tensor, radius: float, k: int):
         self.mean, self.std, self.points, self.radius, self.k = mean, std, points, float(radius), int(k)
