@@ -189,11 +189,12 @@ def main(argv=None) -> int:
     except (OSError, ValueError, KeyError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    if len(y) <= SUPPORT_K:
-        print(f"error: {a.bank!r} holds {len(y)} entries; a fit needs more than {SUPPORT_K}", file=sys.stderr)
+    try:  # before the fit: a bank too small for its support is refused at once
+        support = Support.of(x)
+    except ValueError as e:
+        print(f"error: bank {a.bank!r}: {e}", file=sys.stderr)
         return 2
     net = fit(x, y, a.hidden, a.seed)
-    support = Support.of(x)
     with torch.no_grad():
         report = {"bank": a.bank, "entries": len(y), "held": float(y.mean()), "auc_fit": auc(net(x)[:, 0], y),
                   "support_radius": support.radius}
