@@ -100,29 +100,19 @@ def soft_word(bits: wp.array2d(dtype=wp.uint32), e: int, wi: int, use_bits: int)
     walk over all points, whose depth then decides, kept to measure the bits against)."""
     if use_bits != 0:
         return bits[e, wi]
-    return wp.uint32(0xFFFFFFFF)
+    return ~wp.uint32(0)
 
 
 @wp.func
-def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, k: int, n_words: int,
-                  use_bits: int, num_points: int):
-    """The first soft point of env e from index k on that touches the object (depth > 0), in index order (a
-    fixed order: deterministic sums); -1 past the last."""
-    wi = k >> 5
-    bit = k & 31
-    while wi < n_words:
-        word = soft_word(bits, e, wi, use_bits) >> wp.uint32(bit)
-        while word != wp.uint32(0):
-            i = wi * 32 + bit
-            if i >= num_points:
-                return -1
-            if (word & wp.uint32(1)) != wp.uint32(0) and pen[e, i] > 0.0:
-                return i
-            word = word >> wp.uint32(1)
-            bit += 1
-        wi += 1
-        bit = 0
-    return -1
+def touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, wi: int, j: int,
+             use_bits: int, num_points: int):
+    """Soft point wi * 32 + j of env e touches the object (its bit is set and its depth > 0)."""
+    i = wi * 32 + j
+    if i >= num_points:
+        return False
+    if ((soft_word(bits, e, wi, use_bits) >> wp.uint32(j)) & wp.uint32(1)) == wp.uint32(0):
+        return False
+    return pen[e, i] > 0.0
 
 
 @wp.kernel
@@ -165,7 +155,18 @@ def object_step(
     obj_vel_out: wp.array(dtype=wp.vec3),
     obj_omega_out: wp.array(dtype=wp.vec3),
 ):
-    e = wp.tid()
+    """One block per env (wp.launch_tiled, dim = [num_envs]); its lanes share the env's contacts (bones
+    lane, lane + lanes, ...; soft points strided likewise, see below) and sum the 6x6 system, its right-hand side and
+    then the forces with tile reductions (a fixed order: deterministic). With one lane (the CPU) this is the
+    serial walk over bones, then soft points, in index order."""
+    e, lane = wp.tid()
+    lanes = wp.block_dim()
+    # the soft points of a lane: bit lane % step of a word and every step-th bit after it, in every word_step-th
+    # word from word lane // step (step = min(lanes, 32), lanes a power of two; one lane: every point in order)
+    step = wp.min(lanes, 32)
+    word0 = lane // step
+    word_step = lanes // step
+    bit0 = lane % step
     m = obj_mass[e]
     x = obj_pos_in[e]
     rot = obj_rot_in[e]
@@ -178,14 +179,17 @@ def object_step(
     n_words = (num_points + 31) // 32
     if soft_count_in[e] == 0:
         n_words = 0
+    f_ext = obj_force[e]
 
     A = mat66()
-    A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
-    A = add_block(A, 3, 3, Iw)
-    f_ext = obj_force[e]
-    lin = v * m + (gravity * m + f_ext) * h
-    ang = Iw * w - gyro * h
-    for b in range(num_bones):
+    lin = wp.vec3()
+    ang = wp.vec3()
+    if lane == 0:
+        A = add_block(A, 0, 0, wp.identity(n=3, dtype=float) * m)
+        A = add_block(A, 3, 3, Iw)
+        lin = v * m + (gravity * m + f_ext) * h
+        ang = Iw * w - gyro * h
+    for b in range(lane, num_bones, lanes):
         pen = contact_pen_in[e, b]
         if pen > 0.0:
             n, r, wb, C = bone_contact(e, b, pen, contact_point_in, contact_normal_in, contact_bone_vel_in, x, v, w,
@@ -194,23 +198,24 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
-    while i >= 0:
-        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
-                                       mu, ct_max, h, soft_m_eff)
-        A = add_contact(A, C, r, h)
-        g = C * wb + n * f0
-        lin += g * h
-        ang += wp.cross(r, g) * h
-        i = next_touching(soft_bits_in, soft_pen_in, e, i + 1, n_words, use_bits, num_points)
-    rhs = vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
-    sol = cholesky_solve(A, rhs, 6)
+    for wi in range(word0, n_words, word_step):
+        for j in range(bit0, 32, step):
+            if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
+                n, r, wb, C, f0 = soft_contact(e, wi * 32 + j, soft_pos_in, soft_normal_in, soft_pen_in,
+                                               soft_vpred_in, x, v, w, kn, dn, mu, ct_max, h, soft_m_eff)
+                A = add_contact(A, C, r, h)
+                g = C * wb + n * f0
+                lin += g * h
+                ang += wp.cross(r, g) * h
+    A_sum = wp.tile_sum(wp.tile(A, preserve_type=True))
+    b_sum = wp.tile_sum(wp.tile(vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]), preserve_type=True))
+    sol = cholesky_solve(A_sum[0], b_sum[0], 6)
     v1 = wp.vec3(sol[0], sol[1], sol[2])
     w1 = wp.vec3(sol[3], sol[4], sol[5])
 
     force = wp.vec3()
     torque = wp.vec3()
-    for b in range(num_bones):
+    for b in range(lane, num_bones, lanes):
         pen = contact_pen_in[e, b]
         f = wp.vec3()
         if pen > 0.0:
@@ -220,18 +225,25 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    i = next_touching(soft_bits_in, soft_pen_in, e, 0, n_words, use_bits, num_points)
-    while i >= 0:
-        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
-                                       mu, ct_max, h, soft_m_eff)
-        f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
-        force += f
-        torque += wp.cross(r, f)
-        soft_force_out[e, i] = f
-        i = next_touching(soft_bits_in, soft_pen_in, e, i + 1, n_words, use_bits, num_points)
-    v_new = v + ((force + f_ext) / m + gravity) * h
-    w_new = w + Iw_inv * (torque - gyro) * h
-    obj_vel_out[e] = v_new
-    obj_omega_out[e] = w_new
-    obj_pos_out[e] = x + v_new * h
-    obj_rot_out[e] = quat_integrate(rot, w_new, h)
+    for wi in range(word0, n_words, word_step):
+        for j in range(bit0, 32, step):
+            if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
+                i = wi * 32 + j
+                n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x,
+                                               v, w, kn, dn, mu, ct_max, h, soft_m_eff)
+                f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+                force += f
+                torque += wp.cross(r, f)
+                soft_force_out[e, i] = f
+    ft_sum = wp.tile_sum(wp.tile(vec6(force[0], force[1], force[2], torque[0], torque[1], torque[2]),
+                                 preserve_type=True))
+    if lane == 0:
+        ft = ft_sum[0]
+        force = wp.vec3(ft[0], ft[1], ft[2])
+        torque = wp.vec3(ft[3], ft[4], ft[5])
+        v_new = v + ((force + f_ext) / m + gravity) * h
+        w_new = w + Iw_inv * (torque - gyro) * h
+        obj_vel_out[e] = v_new
+        obj_omega_out[e] = w_new
+        obj_pos_out[e] = x + v_new * h
+        obj_rot_out[e] = quat_integrate(rot, w_new, h)

@@ -26,9 +26,9 @@ def substep_traffic(soft: bool, num_envs: int = 64) -> dict[str, dict[str, int]]
     model = HandBuilder("soft" if soft else "skeleton").finalize(num_envs, "cpu")
     sim = HandSim(model, substeps=1, use_graph=False)
     out: dict[str, dict[str, int]] = {}
-    plain = wp.launch
+    plain, plain_tiled = wp.launch, wp.launch_tiled
 
-    def count(kernel, dim, inputs=(), outputs=(), **kw):
+    def tally(kernel, inputs, outputs):
         name = kernel.key
         row = out.setdefault(name, {"read": 0, "write": 0, "shared": 0, "launches": 0})
         row["launches"] += 1
@@ -43,14 +43,21 @@ def substep_traffic(soft: bool, num_envs: int = 64) -> dict[str, dict[str, int]]
                     row[kind] += size // num_envs
                 else:
                     row["shared"] += size
+
+    def count(kernel, dim, inputs=(), outputs=(), **kw):
+        tally(kernel, inputs, outputs)
         return plain(kernel, dim=dim, inputs=inputs, outputs=outputs, **kw)
 
-    wp.launch = count
+    def count_tiled(kernel, dim, inputs=(), outputs=(), **kw):  # the object solve (one block per env)
+        tally(kernel, inputs, outputs)
+        return plain_tiled(kernel, dim=dim, inputs=inputs, outputs=outputs, **kw)
+
+    wp.launch, wp.launch_tiled = count, count_tiled
     try:
         sim._targets()
         sim.substep(sim.state, sim._next)
     finally:
-        wp.launch = plain
+        wp.launch, wp.launch_tiled = plain, plain_tiled
     return out
 
 

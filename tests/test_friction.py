@@ -68,7 +68,7 @@ def slide_on_incline(theta_deg: float, seconds: float, shape: int = PRISM,
                   inputs=[body_length, body_radius, model.obj_shape, model.obj_size, body_pos, body_rot, body_pos,
                           zeros_b, zeros_b, pos[a], rot[a]],
                   outputs=[cpoint, cnormal, cpen, cvel])
-        wp.launch(object_step, 1, device="cpu",
+        wp.launch_tiled(object_step, dim=[1], block_dim=1, device="cpu",
                   inputs=[nb, model.obj_mass, model.obj_inertia, wp.vec3(*g), p.contact_stiffness, p.contact_damping,
                           p.friction, p.tangential_damping, 0, p.soft_m_eff, h, pos[a], rot[a], vel[a], omega[a],
                           cpoint, cnormal, cpen, cvel, no_count, no_bits, 1, no_vec, no_vec, no_pen, no_vec, push],

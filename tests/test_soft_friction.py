@@ -89,7 +89,7 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
                           h, model.obj_shape, model.obj_size, anchors, anchor_rot, anchors, still, still, points[a],
                           point_vel[a], 0, points[b], pos[a], rot[a]],
                   outputs=[points[a], point_vel[a], rest, vpred, normal, pen, force, count, bits])
-        wp.launch(object_step, 1, device=dev,
+        wp.launch_tiled(object_step, dim=[1], block_dim=1, device=dev,
                   inputs=[0, model.obj_mass, model.obj_inertia, g, p.contact_stiffness, p.contact_damping,
                           p.friction, p.tangential_damping, n, p.soft_m_eff, h, pos[a], rot[a], vel[a], omega[a],
                           no_bone_v, no_bone_v, no_bone_pen, no_bone_v, count, bits, 1, points[a], normal, pen, vpred,

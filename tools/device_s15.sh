@@ -16,6 +16,10 @@
 #            ones alone (proactive_bank_path_both.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
+#   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
+#            the serial solve of commit eabbc1a (runs/base, carried: `git archive eabbc1a kernels warp_hand train tools
+#            | tar -x -C runs/base`): tools/profile_rollout.py at 8192 envs with $INIT's networks, and the soft bench
+#            at 8192 envs, each in both trees
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -63,6 +67,31 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
     timeout 150 "${WH[@]}" train proactive --device cuda --hand soft --num-envs 8192 --max-iterations 20 --init "$INIT" \
       --curriculum 0,0,0 --config "$CFG" --out /tmp/runs/p8192 --no-progress > "$OUT/train_8192.log" 2>&1
     grep -E "Collection time|Learning time|Iteration time" "$OUT/train_8192.log" | tail -4 ;;
+  lanes)
+    brief() {  # one line of a profile: the training rate, its share of the physics and object_step's time
+      python -c "import json, sys; r = json.load(open(sys.argv[1])); k = r['kernels_ms_per_substep']
+o = [v for n, v in k.items() if n.startswith('object')][0]
+print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object_step {o:.3f} ms of \"
+      f\"{sum(k.values()):.3f} ms/substep, {r['envs_with_soft_contact']} envs in contact\")" "$1"; }
+    if [ -d runs/base ]; then
+      (cd runs/base && for d in kernels train; do ln -sfn ../$d warp_hand/$d; done
+       ln -sfn ../../assets assets; ln -sfn ../../assets warp_hand/assets; ln -sfn ../../reports reports
+       export PYTHONPATH=/tmp/site:$PWD
+       timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" --init "$INIT" \
+         --json "$OUT/profile_8192_base.json" > "$OUT/profile_8192_base.txt" 2>&1
+       timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 --json "$OUT/bench_soft_base.json" \
+         > "$OUT/bench_soft_base.txt" 2>&1)
+      echo "base: $(brief "$OUT/profile_8192_base.json")"; grep -v '^Warp\|^Module' "$OUT/bench_soft_base.txt" | tail -2
+      pack
+    fi
+    for L in ${LANES:-32 64}; do
+      WARP_HAND_OBJECT_LANES=$L timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" \
+        --init "$INIT" --json "$OUT/profile_8192_lanes$L.json" > "$OUT/profile_8192_lanes$L.txt" 2>&1
+      echo "lanes $L: $(brief "$OUT/profile_8192_lanes$L.json")"
+      WARP_HAND_OBJECT_LANES=$L timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 \
+        --json "$OUT/bench_soft_lanes$L.json" > "$OUT/bench_soft_lanes$L.txt" 2>&1
+      grep -v '^Warp\|^Module' "$OUT/bench_soft_lanes$L.txt" | tail -1; pack
+    done ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
     for arm in $ARMS; do
       IFS=: read -r name cfg init <<< "$arm"

@@ -6,6 +6,7 @@ replayed, with no host synchronisation inside.
 """
 from __future__ import annotations
 
+import functools
 import os
 import time
 
@@ -23,6 +24,10 @@ from warp_hand.kernels.wrist import process_targets, wrist_command, wrist_step
 
 from .model import HandModel
 from .rotations import quat_to_matrix
+
+OBJECT_LANES = 32
+"""Lanes of the object solve's block per env on a GPU (WARP_HAND_OBJECT_LANES overrides; BENCHMARKS.md,
+session 25)."""
 
 
 class HandState:
@@ -130,23 +135,32 @@ class HandSim:
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
         (kept to benchmark the two; the trajectories are bitwise equal)."""
+        self.object_lanes = int(os.environ.get("WARP_HAND_OBJECT_LANES", OBJECT_LANES))
+        """Threads that share one env's object solve (kernels.object_body): a power of two up to 1024; the CPU
+        runs one (unless wp.config.enable_cpu_blocks)."""
+        if self.object_lanes < 1 or self.object_lanes & (self.object_lanes - 1) or self.object_lanes > 1024:
+            raise ValueError(f"WARP_HAND_OBJECT_LANES must be a power of two from 1 to 1024, not {self.object_lanes}")
         self.observer = None
         """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
         an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
 
     # --- one substep, kernel by kernel --------------------------------------------------------
-    def _launch(self, name, kernel, dim, inputs, outputs):
+    def _launch(self, name, kernel, dim, inputs, outputs, block_dim: int | None = None):
+        """Launch kernel over dim; with block_dim, one block of that many lanes per element of dim
+        (wp.launch_tiled: on the CPU one lane unless wp.config.enable_cpu_blocks)."""
+        launch = wp.launch
+        if block_dim is not None:
+            launch = functools.partial(wp.launch_tiled, block_dim=block_dim)
         if self._recording is not None:  # build a replayable command (see _replay_step)
-            cmd = wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device,
-                            record_cmd=True)
+            cmd = launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device, record_cmd=True)
             self._recording.append(cmd.launch)
             return
         if self.timers is None:
-            wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
+            launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
             return
         wp.synchronize_device(self.model.device)  # profiling pass only (warp_hand.kernels.bench)
         t0 = time.perf_counter()
-        wp.launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
+        launch(kernel, dim=dim, inputs=inputs, outputs=outputs, device=self.model.device)
         wp.synchronize_device(self.model.device)
         self.timers[name] = self.timers.get(name, 0.0) + time.perf_counter() - t0
 
@@ -193,14 +207,7 @@ class HandSim:
                                  s0.soft_vel, int(pending), s1.soft_pos, s0.obj_pos, s0.obj_rot],
                          outputs=[s0.soft_pos, s0.soft_vel, d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen,
                                   d.soft_force, d.soft_count, d.soft_bits])
-        self._launch("object", object_step, m.num_envs,
-                     inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
-                             p.contact_damping, p.friction, p.tangential_damping, m.num_points, p.soft_m_eff, h,
-                             s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
-                             d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_bits, self.soft_bits_walk,
-                             s0.soft_pos, d.soft_normal, d.soft_pen,
-                             d.soft_vpred, c.obj_force],
-                     outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega])
+        self.object_solve(s0, s1)
         if m.num_points and integrate:
             self.soft_finish(s0, s1)
         self._launch("dynamics", hand_dynamics, (m.num_envs, m.num_chains),
@@ -213,6 +220,20 @@ class HandSim:
         self._launch("wrist", wrist_step, m.num_envs,
                      inputs=[h, s0.wrist_pos, s0.wrist_rot, c.wrist_vel_cmd, c.wrist_omega_cmd],
                      outputs=[s1.wrist_pos, s1.wrist_rot, s1.wrist_vel, s1.wrist_omega])
+
+    def object_solve(self, s0: HandState, s1: HandState) -> None:
+        """The object's substep from s0 into s1 against this substep's contacts (self.derived), which it
+        also gives their forces (kernels.object_body)."""
+        m, d, c, p, h = self.model, self.derived, self.control, self.model.params, self.dt
+        self._launch("object", object_step, [m.num_envs],
+                     inputs=[m.num_bones, m.obj_mass, m.obj_inertia, m.gravity, p.contact_stiffness,
+                             p.contact_damping, p.friction, p.tangential_damping, m.num_points, p.soft_m_eff, h,
+                             s0.obj_pos, s0.obj_rot, s0.obj_vel, s0.obj_omega, d.contact_point, d.contact_normal,
+                             d.contact_pen, d.contact_bone_vel, d.soft_count, d.soft_bits, self.soft_bits_walk,
+                             s0.soft_pos, d.soft_normal, d.soft_pen,
+                             d.soft_vpred, c.obj_force],
+                     outputs=[d.contact_force, d.soft_force, s1.obj_pos, s1.obj_rot, s1.obj_vel, s1.obj_omega],
+                     block_dim=self.object_lanes)
 
     def soft_finish(self, s0: HandState, s1: HandState) -> None:
         """The soft points' integration of the substep that started from s0, into s1."""
