@@ -11,7 +11,6 @@ from warp_hand.rotations import quat_axis_angle
 from warp_hand.scenarios import random_throws, reset_all
 from warp_hand.sim import HandSim
 
-
 CUDA = pytest.mark.skipif(not wp.is_cuda_available(), reason="needs a CUDA device")
 
 
