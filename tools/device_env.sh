@@ -16,7 +16,8 @@ device_setup() {
   device_card
   device_tests
 }
-# `device_card`: the install and the card and versions alone; `device_tests`: the CUDA tests alone (session 18: a
+# `device_card`: the install and the card and versions alone; `device_tests`: the CUDA tests alone (with session 25's
+# tests of the object solve's lanes, on CUDA and as CPU fibers) (session 18: a
 # call with little device time left runs the long run and the bench before the tests)
 device_card() {
   device_install "$OUT/install.txt"
@@ -25,7 +26,7 @@ device_card() {
   cat "$OUT/gpu.txt"
 }
 device_tests() {
-  timeout 90 python -m pytest -q -p no:cacheprovider tests/test_cuda.py > "$OUT/test_cuda.txt" 2>&1
+  timeout 150 python -m pytest -q -p no:cacheprovider tests/test_cuda.py tests/test_object_lanes.py > "$OUT/test_cuda.txt" 2>&1
   tail -n 1 "$OUT/test_cuda.txt"
 }
 # `pipeline_handover NAME [HAND]`: the proactive brain NAME ("shipped": the shipped soft one, or the run /tmp/runs/NAME)
