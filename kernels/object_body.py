@@ -15,6 +15,9 @@ force itself, v_p' = v_p* - h f / m_eff; putting that into f_i gives the same fo
 w_i = v_p*, A_i scaled by 1 / (1 + h a / m_eff) along each axis (a = that axis's entry of A_i) and
 k pen n scaled like the normal axis: the point's compliance in series with the contact (the friction cap
 applies to the tangential entry after this scaling).
+
+The sums over contacts are shared among the lanes of one block per env (object_step's docstring); on the CPU
+one lane walks them all in index order.
 """
 import warp as wp
 

@@ -74,7 +74,7 @@ def test_lanes_give_the_serial_solve(pressed, lanes):
         assert np.array_equal(o, again[k][touching] if k == "soft_force" else again[k]), f"{k} did not repeat"
         scale = np.abs(r).max()
         assert np.abs(o - r).max() <= 1e-5 * scale + 1e-7, f"{k}: {np.abs(o - r).max()} of {scale}"
-    assert not np.array_equal(out["obj_vel"], ref["obj_vel"]) or lanes == 1  # the sums really ran in another order
+    assert not np.array_equal(out["obj_vel"], ref["obj_vel"])  # the sums really ran in another order
 
 
 def test_the_cpu_runs_one_lane_without_cpu_blocks():
