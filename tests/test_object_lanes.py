@@ -87,3 +87,12 @@ def test_the_cpu_runs_one_lane_without_cpu_blocks():
     sim.object_lanes = 1
     for k in ref:
         assert np.array_equal(ref[k], out[k], equal_nan=True), k
+
+
+@pytest.mark.parametrize("text", ["0", "24", "2048", "many"])
+def test_a_bad_lane_count_is_refused_by_name(text):
+    from warp_hand.sim import object_lanes
+
+    with pytest.raises(ValueError, match="WARP_HAND_OBJECT_LANES must be a power of two"):
+        object_lanes(text)
+    assert object_lanes("64") == 64

@@ -30,6 +30,17 @@ OBJECT_LANES = 32
 session 25)."""
 
 
+def object_lanes(text: str) -> int:
+    """WARP_HAND_OBJECT_LANES's value as a lane count, or a ValueError that names the variable."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1 or n > 1024 or n & (n - 1):
+        raise ValueError(f"WARP_HAND_OBJECT_LANES must be a power of two from 1 to 1024, not {text!r}")
+    return n
+
+
 class HandState:
     """What changes each substep.
 
@@ -135,11 +146,9 @@ class HandSim:
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
         (kept to benchmark the two; the trajectories are bitwise equal)."""
-        self.object_lanes = int(os.environ.get("WARP_HAND_OBJECT_LANES", OBJECT_LANES))
+        self.object_lanes = object_lanes(os.environ.get("WARP_HAND_OBJECT_LANES", str(OBJECT_LANES)))
         """Threads that share one env's object solve (kernels.object_body): a power of two up to 1024; the CPU
         runs one (unless wp.config.enable_cpu_blocks)."""
-        if self.object_lanes < 1 or self.object_lanes & (self.object_lanes - 1) or self.object_lanes > 1024:
-            raise ValueError(f"WARP_HAND_OBJECT_LANES must be a power of two from 1 to 1024, not {self.object_lanes}")
         self.observer = None
         """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
         an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
