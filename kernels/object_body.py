@@ -202,6 +202,8 @@ def object_step(
             lin += g * h
             ang += wp.cross(r, g) * h
     for wi in range(word0, n_words, word_step):
+        if soft_word(soft_bits_in, e, wi, use_bits) == wp.uint32(0):
+            continue  # no touching point in this word
         for j in range(bit0, 32, step):
             if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
                 n, r, wb, C, f0 = soft_contact(e, wi * 32 + j, soft_pos_in, soft_normal_in, soft_pen_in,
@@ -229,6 +231,8 @@ def object_step(
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
     for wi in range(word0, n_words, word_step):
+        if soft_word(soft_bits_in, e, wi, use_bits) == wp.uint32(0):
+            continue
         for j in range(bit0, 32, step):
             if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
                 i = wi * 32 + j
