@@ -118,6 +118,30 @@ def touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e:
     return pen[e, i] > 0.0
 
 
+@wp.func
+def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, i: int, lane: int,
+                  lanes: int, n_words: int, use_bits: int, num_points: int):
+    """The next soft point of env e after point i (-1: from the start) that is lane's and touches the object, in
+    index order (a fixed order: deterministic sums); -1 past the last. A lane's points: bit lane % step of a word
+    and every step-th bit after it, in every (lanes // step)-th word from word lane // step (step = min(lanes,
+    32), lanes a power of two; one lane: every point). A word with no bit set is skipped whole."""
+    step = wp.min(lanes, 32)
+    wi = lane // step
+    j = lane % step
+    if i >= 0:
+        wi = i >> 5
+        j = (i & 31) + step
+    while wi < n_words:
+        if soft_word(bits, e, wi, use_bits) != wp.uint32(0):
+            while j < 32:
+                if touching(bits, pen, e, wi, j, use_bits, num_points):
+                    return wi * 32 + j
+                j += step
+        wi += lanes // step
+        j = lane % step
+    return -1
+
+
 @wp.kernel
 def object_step(
     # model
@@ -159,17 +183,11 @@ def object_step(
     obj_omega_out: wp.array(dtype=wp.vec3),
 ):
     """One block per env (wp.launch_tiled, dim = [num_envs]); its lanes share the env's contacts (bones
-    lane, lane + lanes, ...; soft points strided likewise, see below) and sum the 6x6 system, its right-hand side and
+    lane, lane + lanes, ...; soft points as next_touching strides them) and sum the 6x6 system, its right-hand side and
     then the forces with tile reductions (a fixed order: deterministic). With one lane (the CPU) this is the
     serial walk over bones, then soft points, in index order."""
     e, lane = wp.tid()
     lanes = wp.block_dim()
-    # the soft points of a lane: bit lane % step of a word and every step-th bit after it, in every word_step-th
-    # word from word lane // step (step = min(lanes, 32), lanes a power of two; one lane: every point in order)
-    step = wp.min(lanes, 32)
-    word0 = lane // step
-    word_step = lanes // step
-    bit0 = lane % step
     m = obj_mass[e]
     x = obj_pos_in[e]
     rot = obj_rot_in[e]
@@ -201,17 +219,15 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    for wi in range(word0, n_words, word_step):
-        if soft_word(soft_bits_in, e, wi, use_bits) == wp.uint32(0):
-            continue  # no touching point in this word
-        for j in range(bit0, 32, step):
-            if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
-                n, r, wb, C, f0 = soft_contact(e, wi * 32 + j, soft_pos_in, soft_normal_in, soft_pen_in,
-                                               soft_vpred_in, x, v, w, kn, dn, mu, ct_max, h, soft_m_eff)
-                A = add_contact(A, C, r, h)
-                g = C * wb + n * f0
-                lin += g * h
-                ang += wp.cross(r, g) * h
+    i = next_touching(soft_bits_in, soft_pen_in, e, -1, lane, lanes, n_words, use_bits, num_points)
+    while i >= 0:
+        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
+                                       mu, ct_max, h, soft_m_eff)
+        A = add_contact(A, C, r, h)
+        g = C * wb + n * f0
+        lin += g * h
+        ang += wp.cross(r, g) * h
+        i = next_touching(soft_bits_in, soft_pen_in, e, i, lane, lanes, n_words, use_bits, num_points)
     A_sum = wp.tile_sum(wp.tile(A, preserve_type=True))
     b_sum = wp.tile_sum(wp.tile(vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]), preserve_type=True))
     sol = cholesky_solve(A_sum[0], b_sum[0], 6)
@@ -230,18 +246,15 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    for wi in range(word0, n_words, word_step):
-        if soft_word(soft_bits_in, e, wi, use_bits) == wp.uint32(0):
-            continue
-        for j in range(bit0, 32, step):
-            if touching(soft_bits_in, soft_pen_in, e, wi, j, use_bits, num_points):
-                i = wi * 32 + j
-                n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x,
-                                               v, w, kn, dn, mu, ct_max, h, soft_m_eff)
-                f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
-                force += f
-                torque += wp.cross(r, f)
-                soft_force_out[e, i] = f
+    i = next_touching(soft_bits_in, soft_pen_in, e, -1, lane, lanes, n_words, use_bits, num_points)
+    while i >= 0:
+        n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
+                                       mu, ct_max, h, soft_m_eff)
+        f = clamp_coulomb(n * f0 - C * (v1 + wp.cross(w1, r) - wb), n, mu)
+        force += f
+        torque += wp.cross(r, f)
+        soft_force_out[e, i] = f
+        i = next_touching(soft_bits_in, soft_pen_in, e, i, lane, lanes, n_words, use_bits, num_points)
     ft_sum = wp.tile_sum(wp.tile(vec6(force[0], force[1], force[2], torque[0], torque[1], torque[2]),
                                  preserve_type=True))
     if lane == 0:
