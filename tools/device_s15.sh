@@ -74,9 +74,7 @@ o = [v for n, v in k.items() if n.startswith('object')][0]
 print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object_step {o:.3f} ms of \"
       f\"{sum(k.values()):.3f} ms/substep, {r['envs_with_soft_contact']} envs in contact\")" "$1"; }
     if [ -d runs/base ]; then
-      (cd runs/base && for d in kernels train; do ln -sfn ../$d warp_hand/$d; done
-       ln -sfn ../../assets assets; ln -sfn ../../assets warp_hand/assets; ln -sfn ../../reports reports
-       export PYTHONPATH=/tmp/site:$PWD
+      (cd runs/base && ln -sfn ../../assets assets && ln -sfn ../../reports reports && source tools/device_env.sh
        timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" --init "$INIT" \
          --json "$OUT/profile_8192_base.json" > "$OUT/profile_8192_base.txt" 2>&1
        timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 --json "$OUT/bench_soft_base.json" \
