@@ -67,11 +67,9 @@ def test_lanes_give_the_serial_solve(pressed, lanes):
     assert np.isfinite(ref["soft_force"][touching]).all() and np.isnan(ref["soft_force"][~touching]).all()
     assert np.isfinite(out["soft_force"][touching]).all(), "a touching point's force was not written"
     assert np.isnan(out["soft_force"][~touching]).all(), "a force was written for a point that does not touch"
-    for k, r in ref.items():
-        o = out[k]
-        if k == "soft_force":
-            r, o = r[touching], o[touching]
-        assert np.array_equal(o, again[k][touching] if k == "soft_force" else again[k]), f"{k} did not repeat"
+    for k in ref:
+        r, o, o2 = (run[k][touching] if k == "soft_force" else run[k] for run in (ref, out, again))
+        assert np.array_equal(o, o2), f"{k} did not repeat"
         scale = np.abs(r).max()
         assert np.abs(o - r).max() <= 1e-5 * scale + 1e-7, f"{k}: {np.abs(o - r).max()} of {scale}"
     assert not np.array_equal(out["obj_vel"], ref["obj_vel"])  # the sums really ran in another order
