@@ -128,7 +128,8 @@ def test_the_support_weight_is_one_among_the_fitting_data_and_zero_far_outside_i
     """Fitting entries of one shape with the hand-frame velocities bunched near the fingertip direction: an entry
     of a held-out draw from the same distribution weighs 1 nearly always; the same entries with the relative
     position moved 12 standard deviations out (a pose the data never saw) weigh 0, and P x weight is then 0 where P
-    alone is not. A model saved with its support keeps it; asking a format-1 file for one is a clear error."""
+    alone is not; asked for some rows, it weighs those alone. A model saved with its support keeps it; asking a
+    format-1 file for one is a clear error."""
     rule = lambda x: (x[:, 4] > 0).numpy()  # noqa: E731
     x, y = hm.bank_features(synthetic_bank(600, 5, rule))
     xt, _ = hm.bank_features(synthetic_bank(300, 6, rule))
@@ -151,6 +152,9 @@ def test_the_support_weight_is_one_among_the_fitting_data_and_zero_far_outside_i
     assert torch.allclose(m(near, *rest), plain(near, *rest) * s.weight(hm.features(near, *rest)))
     assert float(m(near, *rest).mean()) > 0.8 * float(plain(near, *rest).mean())
     assert float(plain(out, *rest).min()) > 0.0 and float(m(out, *rest).max()) == 0.0
+    rows = torch.arange(40) % 3 == 0  # the support searched for some rows alone: theirs as before, the rest 0
+    some = m(near, *rest, rows=rows)
+    assert torch.allclose(some[rows], m(near, *rest)[rows]) and float(some[~rows].abs().max()) == 0.0
     torch.save({"format": 1, "hidden": 8, "state_dict": net.state_dict()}, tmp_path / "old.pt")
     assert hm.HandoverModel(str(tmp_path / "old.pt")).support is None
     with pytest.raises(ValueError, match="no support"):

@@ -145,10 +145,19 @@ class HandoverModel:
         self.info = {k: v for k, v in ck.items() if k not in ("state_dict", "support")}
 
     @torch.no_grad()
-    def __call__(self, rel_pos, rel_vel, palm_vel, R, shape) -> torch.Tensor:
+    def __call__(self, rel_pos, rel_vel, palm_vel, R, shape, rows: torch.Tensor | None = None) -> torch.Tensor:
+        """P(held) (n,) of every row; with a support and `rows` (a boolean mask (n,)), the support weight (a
+        nearest-neighbour search over the fitting data, the costly part) is computed for those rows alone and the
+        other rows get 0."""
         x = features(rel_pos, rel_vel, palm_vel, R, shape)
         p = torch.sigmoid(self.net(x)[:, 0])
-        return p if self.support is None else p * self.support.weight(x)
+        if self.support is None:
+            return p
+        if rows is None:
+            return p * self.support.weight(x)
+        w = torch.zeros_like(p)
+        w[rows] = self.support.weight(x[rows])
+        return p * w
 
 
 def for_settings(path: str, bonus: float, device: str = "cpu", support: bool = False) -> HandoverModel | None:

@@ -248,7 +248,7 @@ class ReactiveEnv(BatchedVecEnv):
             rel = self.obj_pos - palm
             new = ~self._handed_over & (rel.norm(dim=1) < c.handover_distance)
             if new.any():
-                p = self.handover_model(rel, v_rel, palm_vel, self._wrist_R, self.shape)
+                p = self.handover_model(rel, v_rel, palm_vel, self._wrist_R, self.shape, rows=new)
                 r_handover = torch.where(new, p, r_handover)
             self._handed_over |= new
         terms = torch.cat([terms, r_handover[:, None]], dim=1)
