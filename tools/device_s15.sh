@@ -19,7 +19,7 @@
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
 #            the serial solve of commit eabbc1a (runs/base, carried: `git archive eabbc1a kernels warp_hand train tools
 #            | tar -x -C runs/base`): tools/profile_rollout.py at 8192 envs with $INIT's networks, and the soft bench
-#            at 8192 envs, each in both trees
+#            at 8192 envs, each in both trees (the lanes first: a call cut short by the device time keeps them)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -73,6 +73,14 @@ wp.synchronize(); print('copy GB/s', 20 * 2 * 4 * n / (time.perf_counter() - t) 
 o = [v for n, v in k.items() if n.startswith('object')][0]
 print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object_step {o:.3f} ms of \"
       f\"{sum(k.values()):.3f} ms/substep, {r['envs_with_soft_contact']} envs in contact\")" "$1"; }
+    for L in ${LANES:-32 64}; do
+      WARP_HAND_OBJECT_LANES=$L timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" \
+        --init "$INIT" --json "$OUT/profile_8192_lanes$L.json" > "$OUT/profile_8192_lanes$L.txt" 2>&1
+      echo "lanes $L: $(brief "$OUT/profile_8192_lanes$L.json")"
+      WARP_HAND_OBJECT_LANES=$L timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 \
+        --json "$OUT/bench_soft_lanes$L.json" > "$OUT/bench_soft_lanes$L.txt" 2>&1
+      grep -v '^Warp\|^Module' "$OUT/bench_soft_lanes$L.txt" | tail -1; pack
+    done
     if [ -d runs/base ]; then
       (cd runs/base && ln -sfn ../../assets assets && ln -sfn ../../reports reports && source tools/device_env.sh
        timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" --init "$INIT" \
@@ -81,15 +89,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
          > "$OUT/bench_soft_base.txt" 2>&1)
       echo "base: $(brief "$OUT/profile_8192_base.json")"; grep -v '^Warp\|^Module' "$OUT/bench_soft_base.txt" | tail -2
       pack
-    fi
-    for L in ${LANES:-32 64}; do
-      WARP_HAND_OBJECT_LANES=$L timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" \
-        --init "$INIT" --json "$OUT/profile_8192_lanes$L.json" > "$OUT/profile_8192_lanes$L.txt" 2>&1
-      echo "lanes $L: $(brief "$OUT/profile_8192_lanes$L.json")"
-      WARP_HAND_OBJECT_LANES=$L timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 \
-        --json "$OUT/bench_soft_lanes$L.json" > "$OUT/bench_soft_lanes$L.txt" 2>&1
-      grep -v '^Warp\|^Module' "$OUT/bench_soft_lanes$L.txt" | tail -1; pack
-    done ;;
+    fi ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
     for arm in $ARMS; do
       IFS=: read -r name cfg init <<< "$arm"
