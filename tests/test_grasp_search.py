@@ -1,0 +1,60 @@
+"""tools/grasp_search.py: each env replays the entry it was written for, a replay is deterministic, and the
+offsets reach the hand."""
+import numpy as np
+import pytest
+import torch
+from conftest import load_tool
+
+from warp_hand.envs import handover_bank
+
+BANK = "assets/handover/pipeline_path_s5.npz"
+
+
+@pytest.fixture(scope="module")
+def tool():
+    return load_tool("grasp_search")
+
+
+@pytest.fixture(scope="module")
+def env_and_entries(tool, tmp_path_factory):
+    from train.curriculum import ShapeCurriculum
+    from train.run import make_env
+
+    bank = handover_bank.load(BANK)
+    idx = tool.pick_entries(bank, "cube", 1, 2)
+    assert (bank["shape"][idx] == 1).all() and idx[0] == np.flatnonzero(bank["shape"] == 1)[1]
+    path = str(tmp_path_factory.mktemp("bank") / "rep.npz")
+    tool.repeated_bank(bank, idx, 2, path)
+    env = make_env("proactive", 4, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
+                   {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
+    env.auto_reset = False
+    return env, bank, idx
+
+
+def test_env_e_replays_entry_e_over_candidates(env_and_entries):
+    env, bank, idx = env_and_entries
+    env.reset()
+    rel = env.sim.state.obj_pos.numpy() - env._palm.numpy()
+    np.testing.assert_allclose(rel, bank["rel_pos"][np.repeat(idx, 2)], atol=1e-6)
+    env.reset()  # the next episode replays the same entries
+    np.testing.assert_allclose(env.sim.state.obj_pos.numpy() - env._palm.numpy(), rel, atol=1e-6)
+
+
+def test_equal_offsets_replay_equally_and_different_ones_move_the_fingers(tool, env_and_entries):
+    env, _, _ = env_and_entries
+    steps, a = env.max_episode_length, env.num_actions
+    delta = torch.zeros(4, steps, a)
+    delta[3] = 1.0  # every action at its clamp from the start: the fingers close
+    held, ret = tool.episode(env, None, delta)
+    assert ret[0] == ret[1] and held[0] == held[1]  # the same entry, the same (zero) offsets
+    q = env.sim.state.q.numpy()
+    assert np.abs(q[3] - q[2]).max() > 0.3  # the closed hand is not the open one (rad)
+
+
+def test_the_search_reports_per_entry(tool, env_and_entries):
+    env, _, _ = env_and_entries
+    res = tool.search(env, None, 2, 2, 1, 2, 0.5, 5, 0, log=lambda s: None)
+    assert res["replay_agrees"] is True  # candidates 0 and 1 both play the zero offsets in round 1
+    assert res["first_held_round"].shape == (2,) and set(res["first_held_round"]) <= {-1, 0}
+    # with two candidates round 1 plays only the zero offsets: held in round 1 exactly where they hold
+    assert ((res["first_held_round"] == 0) == res["brain_held"].astype(bool)).all()

@@ -1,0 +1,209 @@
+"""Which recorded hand-overs any finger controller can hold (issue 5): a cross-entropy search per hand-over.
+
+    python tools/grasp_search.py BANK [--shape sphere] [--count 16] [--first 0] [--candidates 64] [--iters 8]
+                                 [--blocks 5] [--policy POLICY] [--signed] [--std 0.5] [--sphere-radius R]
+                                 [--json OUT]
+
+The proactive environment replays bank entries along their recorded wrist paths (as the held-out replays of
+TRAINING.md do). For each of --count entries (of --shape, or of any shape, from the --first of them on) it keeps
+--candidates envs replaying that entry and searches, by the cross-entropy method, for an open-loop sequence of
+action offsets delta[t] (num_actions each): the envs act policy(obs) + delta[t] with --policy
+(closed loop, the search starts from that brain: candidates 0 and 1 of the first round are the brain itself), or
+delta[t] alone without one. The offsets are held for --blocks equal stretches of the episode (5: one offset per
+5 decisions of the 25, 0.2 s). Each round every candidate plays one episode; the score is 10 x held at the end +
+the episode's return; the --elite best set the next mean and spread; the next round's candidate 0 is the best so
+far and candidate 1 the mean. An entry counts as holdable once any candidate held it. --sphere-radius R replays
+the spheres with that radius [m] (objects.json: 0.035; the mass kept, as tools/sphere_probe.py does): a control,
+where the brain holds some spheres.
+
+What it answers: whether a hand-over the brain drops could be held at all by some finger motion, that is, whether
+the proactive brain or the hand-over (the hand, its physics, what the reactive brain delivers) limits the
+pipeline's figure. A hand-over the search does not hold may still be holdable (the search is a finite sample); one
+it holds is, in this simulator, with the replayed wrist path.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the checkout, for train/
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+import warp as wp  # noqa: E402
+
+wp.config.log_level = wp.LOG_WARNING
+
+SHAPE_IDS = {"sphere": 0, "cube": 1, "capsule": 2, "prism": 3}
+
+
+def pick_entries(bank: dict, shape: str | None, first: int, count: int) -> np.ndarray:
+    """Indices (in the file) of count entries of the shape (any with None), from the first-th of them on."""
+    idx = np.arange(len(bank["shape"]))
+    if shape is not None:
+        idx = idx[bank["shape"] == SHAPE_IDS[shape]]
+    idx = idx[first:first + count]
+    if len(idx) == 0:
+        raise SystemExit(f"the bank has no entries of {shape or 'any shape'} from the {first}-th on")
+    return idx
+
+
+def repeated_bank(bank: dict, idx: np.ndarray, times: int, path: str) -> None:
+    """Write a bank of the entries idx, each repeated `times` times in a row (env e replays entry e // times)."""
+    from warp_hand.envs import handover_bank
+
+    rows = np.repeat(idx, times)
+    arrays = {k: v[rows] for k, v in bank.items() if k != "path_dt" and np.ndim(v) >= 1}
+    if "path_dt" in bank:
+        arrays["path_dt"] = bank["path_dt"]
+    handover_bank.save(path, arrays)
+
+
+def episode(env, policy, delta: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
+    """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)); held at the end
+    and the return (rewards summed until each env's episode ended)."""
+    n = env.num_envs
+    obs = env.reset()["policy"]
+    ended = torch.zeros(n, dtype=torch.bool)
+    held = torch.zeros(n, dtype=torch.bool)
+    ret = torch.zeros(n)
+    t = 0
+    delta = delta.to(env.device)
+    zero = torch.zeros(n, env.num_actions, device=env.device)
+    while not ended.all():
+        base = policy(obs) if policy is not None else zero
+        k = min(t, delta.shape[1] - 1)
+        with torch.inference_mode():
+            out, reward, _, _ = env.step(base + delta[:, k])
+        obs = out["policy"]
+        live = ~ended
+        ret += torch.where(live, reward.cpu(), torch.zeros(n))
+        done = env.last_done.cpu() & live
+        held |= env.last_flags["held_at_end"].cpu() & done
+        ended |= done
+        t += 1
+    return held.numpy(), ret.numpy()
+
+
+def search(env, policy, entries: int, candidates: int, iters: int, elite: int, std: float, blocks: int, seed: int,
+           log=print) -> dict:
+    """The cross-entropy search of the module's docstring over env (entries x candidates envs, entry-major)."""
+    gen = torch.Generator().manual_seed(seed)
+    steps, a = env.max_episode_length, env.num_actions
+    block_of = torch.arange(steps) * blocks // steps  # decision -> its block
+    mean = torch.zeros(entries, blocks, a)
+    spread = torch.full((entries, blocks, a), std)
+    best_delta = torch.zeros(entries, blocks, a)
+    best = torch.full((entries,), -float("inf"))
+    first_held = np.full(entries, -1)
+    brain_held = replay_agrees = None
+    for it in range(iters):
+        delta = (mean[:, None] + torch.randn(entries, candidates, blocks, a, generator=gen) * spread[:, None])
+        delta = delta.clamp(-2.0, 2.0)
+        delta[:, 0], delta[:, 1] = best_delta, mean
+        held, ret = episode(env, policy, delta[:, :, block_of].reshape(entries * candidates, steps, a))
+        held = held.reshape(entries, candidates)
+        score = torch.as_tensor(10.0 * held + ret.reshape(entries, candidates), dtype=torch.float32)
+        if it == 0:  # candidates 0 and 1 both play the start (the brain, or no offsets): a replay is deterministic
+            brain_held = held[:, 0].copy()
+            replay_agrees = bool((held[:, 0] == held[:, 1]).all() and torch.equal(score[:, 0], score[:, 1]))
+        first_held[(first_held < 0) & held.any(1)] = it
+        top = score.topk(elite, dim=1).indices  # (entries, elite)
+        chosen = torch.gather(delta, 1, top[:, :, None, None].expand(-1, -1, blocks, a))
+        mean = chosen.mean(1)
+        spread = (0.5 * spread + 0.5 * chosen.std(1)).clamp(min=0.05)
+        round_best = score.max(1).values
+        better = round_best > best
+        best = torch.where(better, round_best, best)
+        best_delta[better] = chosen[better, 0]
+        log(f"round {it + 1}/{iters}: holdable {int((first_held >= 0).sum())}/{entries}, "
+            f"held this round {int(held.any(1).sum())}, by the best so far {int(held[:, 0].sum())}")
+    return {"brain_held": brain_held, "first_held_round": first_held, "best_score": best.numpy(),
+            "replay_agrees": replay_agrees}
+
+
+def main(argv=None) -> int:
+    from warp_hand.train.config import default_config
+    from warp_hand.train.curriculum import ShapeCurriculum
+    from warp_hand.train.run import load_proactive_policy, make_env
+
+    from warp_hand.envs import handover_bank
+    from warp_hand.output_dir import write_text_atomic
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("bank")
+    p.add_argument("--shape", default=None, choices=sorted(SHAPE_IDS))
+    p.add_argument("--first", type=int, default=0)
+    p.add_argument("--count", type=int, default=16)
+    p.add_argument("--candidates", type=int, default=64)
+    p.add_argument("--elite", type=int, default=8)
+    p.add_argument("--iters", type=int, default=8)
+    p.add_argument("--std", type=float, default=0.5, help="the first round's spread of the offsets")
+    p.add_argument("--blocks", type=int, default=5, help="stretches of the episode with one offset each")
+    p.add_argument("--policy", default=None, help="a proactive policy.pt to search offsets around")
+    p.add_argument("--signed", action="store_true", help="signed actions (ProactiveConfig.signed_actions)")
+    p.add_argument("--hand", default="soft")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--sphere-radius", type=float, default=None)
+    p.add_argument("--json", default=None)
+    a = p.parse_args(argv)
+    if a.sphere_radius is not None:
+        from sphere_probe import patch_sphere  # tools/ (the script's folder is on the path)
+
+        patch_sphere(a.sphere_radius, 1.0)
+    if a.elite < 2 or a.elite > a.candidates:
+        raise SystemExit("--elite must be between 2 and --candidates")
+    if a.blocks < 1:
+        raise SystemExit("--blocks must be at least 1")
+    bank = handover_bank.load(a.bank)
+    if "palm_vel" not in bank:
+        raise SystemExit(f"{a.bank!r} has no wrist path (format 2, `warp-hand handover --record`)")
+    idx = pick_entries(bank, a.shape, a.first, a.count)
+    t0 = time.time()
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "bank.npz")
+        repeated_bank(bank, idx, a.candidates, path)
+        env_cfg = {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"}
+        if a.signed:
+            env_cfg["signed_actions"] = True
+        cfg = default_config("proactive")
+        env = make_env("proactive", len(idx) * a.candidates, a.device, a.seed, a.hand,
+                       ShapeCurriculum(starts=(0, 0, 0), lesson=3), {}, {**cfg.env, **env_cfg})
+        env.auto_reset = False
+        policy = load_proactive_policy(a.policy, env.obs_dim) if a.policy else None
+        if policy is not None and env.num_actions != 17 + bool(policy.env_overrides.get("thumb_x_action", False)):
+            raise SystemExit("the policy's action count does not match the environment's")
+        env.reset()
+        order = env.bank_entry.cpu().numpy()  # which repeated row each env replays: must be entry-major
+        if not (order // a.candidates == np.arange(env.num_envs) // a.candidates).all():
+            raise SystemExit("the environment does not replay the entries in the order written")
+        res = search(env, policy, len(idx), a.candidates, a.iters, a.elite, a.std, a.blocks, a.seed,
+                     log=lambda s: print(s, file=sys.stderr, flush=True))
+    shapes = bank["shape"][idx]
+    held_by_bank = bank["held"][idx].astype(bool)
+    holdable = res["first_held_round"] >= 0
+    out = {"bank": a.bank, "entries": idx.tolist(), "shape": a.shape, "candidates": a.candidates, "iters": a.iters,
+           "elite": a.elite, "std": a.std, "blocks": a.blocks, "policy": a.policy, "signed": a.signed, "seed": a.seed,
+           "sphere_radius": a.sphere_radius, "wall_s": round(time.time() - t0, 1),
+           "replay_agrees": res["replay_agrees"], "held_when_recorded": int(held_by_bank.sum()),
+           "held_by_policy": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
+           "per_shape": {}, "first_held_round": res["first_held_round"].tolist(),
+           "brain_held": res["brain_held"].astype(int).tolist()}
+    for name, k in SHAPE_IDS.items():
+        sel = shapes == k
+        if sel.any():
+            out["per_shape"][name] = {"count": int(sel.sum()), "held_by_policy": int(res["brain_held"][sel].sum()),
+                                      "holdable": int(holdable[sel].sum())}
+    print(json.dumps(out))
+    if a.json:
+        write_text_atomic(a.json, json.dumps(out, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
