@@ -1,7 +1,7 @@
 """Which recorded hand-overs any finger controller can hold (issue 5): a cross-entropy search per hand-over.
 
     python tools/grasp_search.py BANK [--shape sphere] [--count 16] [--first 0] [--candidates 64] [--iters 8]
-                                 [--blocks 5] [--policy POLICY] [--signed] [--std 0.5] [--sphere-radius R]
+                                 [--blocks 5] [--policy POLICY] [--signed] [--thumb-x] [--std 0.5] [--sphere-radius R]
                                  [--json OUT]
 
 The proactive environment replays bank entries along their recorded wrist paths (as the held-out replays of
@@ -14,7 +14,9 @@ delta[t] alone without one. The offsets are held for --blocks equal stretches of
 the episode's return; the --elite best set the next mean and spread; the next round's candidate 0 is the best so
 far and candidate 1 the mean. An entry counts as holdable once any candidate held it. --sphere-radius R replays
 the spheres with that radius [m] (objects.json: 0.035; the mass kept, as tools/sphere_probe.py does): a control,
-where the brain holds some spheres.
+where the brain holds some spheres. The JSON's held_by_start counts what round 1's candidate 0 held (the brain, or
+no offsets without --policy), holdable what any candidate held. --thumb-x gives the search the 18th action, the
+thumb's TMC.x (ProactiveConfig.thumb_x_action; without --policy, whose brain has 17).
 
 What it answers: whether a hand-over the brain drops could be held at all by some finger motion, that is, whether
 the proactive brain or the hand-over (the hand, its physics, what the reactive brain delivers) limits the
@@ -146,6 +148,7 @@ def main(argv=None) -> int:
     p.add_argument("--blocks", type=int, default=5, help="stretches of the episode with one offset each")
     p.add_argument("--policy", default=None, help="a proactive policy.pt to search offsets around")
     p.add_argument("--signed", action="store_true", help="signed actions (ProactiveConfig.signed_actions)")
+    p.add_argument("--thumb-x", action="store_true", help="the 18th action (ProactiveConfig.thumb_x_action)")
     p.add_argument("--hand", default="soft")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--device", default="cpu")
@@ -158,6 +161,8 @@ def main(argv=None) -> int:
         patch_sphere(a.sphere_radius, 1.0)
     if a.elite < 2 or a.elite > a.candidates:
         raise SystemExit("--elite must be between 2 and --candidates")
+    if a.thumb_x and a.policy:
+        raise SystemExit("--thumb-x searches without a --policy (the shipped brains have 17 actions)")
     if a.blocks < 1:
         raise SystemExit("--blocks must be at least 1")
     bank = handover_bank.load(a.bank)
@@ -171,6 +176,8 @@ def main(argv=None) -> int:
         env_cfg = {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"}
         if a.signed:
             env_cfg["signed_actions"] = True
+        if a.thumb_x:
+            env_cfg["thumb_x_action"] = True
         cfg = default_config("proactive")
         env = make_env("proactive", len(idx) * a.candidates, a.device, a.seed, a.hand,
                        ShapeCurriculum(starts=(0, 0, 0), lesson=3), {}, {**cfg.env, **env_cfg})
@@ -188,16 +195,16 @@ def main(argv=None) -> int:
     held_by_bank = bank["held"][idx].astype(bool)
     holdable = res["first_held_round"] >= 0
     out = {"bank": a.bank, "entries": idx.tolist(), "shape": a.shape, "candidates": a.candidates, "iters": a.iters,
-           "elite": a.elite, "std": a.std, "blocks": a.blocks, "policy": a.policy, "signed": a.signed, "seed": a.seed,
-           "sphere_radius": a.sphere_radius, "wall_s": round(time.time() - t0, 1),
+           "elite": a.elite, "std": a.std, "blocks": a.blocks, "policy": a.policy, "signed": a.signed,
+           "thumb_x": a.thumb_x, "seed": a.seed, "sphere_radius": a.sphere_radius, "wall_s": round(time.time() - t0, 1),
            "replay_agrees": res["replay_agrees"], "held_when_recorded": int(held_by_bank.sum()),
-           "held_by_policy": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
+           "held_by_start": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
            "per_shape": {}, "first_held_round": res["first_held_round"].tolist(),
            "brain_held": res["brain_held"].astype(int).tolist()}
     for name, k in SHAPE_IDS.items():
         sel = shapes == k
         if sel.any():
-            out["per_shape"][name] = {"count": int(sel.sum()), "held_by_policy": int(res["brain_held"][sel].sum()),
+            out["per_shape"][name] = {"count": int(sel.sum()), "held_by_start": int(res["brain_held"][sel].sum()),
                                       "holdable": int(holdable[sel].sum())}
     print(json.dumps(out))
     if a.json:
