@@ -38,16 +38,16 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 import warp as wp  # noqa: E402
 
-wp.config.log_level = wp.LOG_WARNING
+from warp_hand.evaluation import SHAPES  # noqa: E402
 
-SHAPE_IDS = {"sphere": 0, "cube": 1, "capsule": 2, "prism": 3}
+wp.config.log_level = wp.LOG_WARNING
 
 
 def pick_entries(bank: dict, shape: str | None, first: int, count: int) -> np.ndarray:
     """Indices (in the file) of count entries of the shape (any with None), from the first-th of them on."""
     idx = np.arange(len(bank["shape"]))
     if shape is not None:
-        idx = idx[bank["shape"] == SHAPE_IDS[shape]]
+        idx = idx[bank["shape"] == SHAPES.index(shape)]
     idx = idx[first:first + count]
     if len(idx) == 0:
         raise SystemExit(f"the bank has no entries of {shape or 'any shape'} from the {first}-th on")
@@ -124,8 +124,7 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
         best_delta[better] = chosen[better, 0]
         log(f"round {it + 1}/{iters}: holdable {int((first_held >= 0).sum())}/{entries}, "
             f"held this round {int(held.any(1).sum())}, by the best so far {int(held[:, 0].sum())}")
-    return {"brain_held": brain_held, "first_held_round": first_held, "best_score": best.numpy(),
-            "replay_agrees": replay_agrees}
+    return {"brain_held": brain_held, "first_held_round": first_held, "replay_agrees": replay_agrees}
 
 
 def main(argv=None) -> int:
@@ -134,11 +133,12 @@ def main(argv=None) -> int:
     from warp_hand.train.run import load_proactive_policy, make_env
 
     from warp_hand.envs import handover_bank
+    from warp_hand.envs.proactive import num_actions
     from warp_hand.output_dir import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("bank")
-    p.add_argument("--shape", default=None, choices=sorted(SHAPE_IDS))
+    p.add_argument("--shape", default=None, choices=SHAPES)
     p.add_argument("--first", type=int, default=0)
     p.add_argument("--count", type=int, default=16)
     p.add_argument("--candidates", type=int, default=64)
@@ -183,7 +183,7 @@ def main(argv=None) -> int:
                        ShapeCurriculum(starts=(0, 0, 0), lesson=3), {}, {**cfg.env, **env_cfg})
         env.auto_reset = False
         policy = load_proactive_policy(a.policy, env.obs_dim) if a.policy else None
-        if policy is not None and env.num_actions != 17 + bool(policy.env_overrides.get("thumb_x_action", False)):
+        if policy is not None and env.num_actions != num_actions(policy.env_overrides):
             raise SystemExit("the policy's action count does not match the environment's")
         env.reset()
         order = env.bank_entry.cpu().numpy()  # which repeated row each env replays: must be entry-major
@@ -201,7 +201,7 @@ def main(argv=None) -> int:
            "held_by_start": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
            "per_shape": {}, "first_held_round": res["first_held_round"].tolist(),
            "brain_held": res["brain_held"].astype(int).tolist()}
-    for name, k in SHAPE_IDS.items():
+    for k, name in enumerate(SHAPES):
         sel = shapes == k
         if sel.any():
             out["per_shape"][name] = {"count": int(sel.sum()), "held_by_start": int(res["brain_held"][sel].sum()),
