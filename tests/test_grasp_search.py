@@ -58,3 +58,43 @@ def test_the_search_reports_per_entry(tool, env_and_entries):
     assert res["first_held_round"].shape == (2,) and set(res["first_held_round"]) <= {-1, 0}
     # with two candidates round 1 plays only the zero offsets: held in round 1 exactly where they hold
     assert ((res["first_held_round"] == 0) == res["brain_held"].astype(bool)).all()
+
+
+def test_a_shared_search_plays_one_offset_sequence_on_every_entry(tool, env_and_entries, tmp_path, monkeypatch):
+    from train.curriculum import ShapeCurriculum
+    from train.run import make_env
+
+    _, bank, idx = env_and_entries
+    path = str(tmp_path / "rep3.npz")
+    tool.repeated_bank(bank, idx, 3, path)  # three candidates: round 1's third plays random offsets
+    env = make_env("proactive", 6, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
+                   {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
+    env.auto_reset = False
+    played = []
+    real = tool.episode
+
+    def spy(env_, policy, delta):
+        played.append(delta.clone())
+        return real(env_, policy, delta)
+
+    monkeypatch.setattr(tool, "episode", spy)
+    res = tool.search(env, None, 2, 3, 1, 2, 0.5, 5, 0, log=lambda s: None, shared=True)
+    assert res["best_delta"].shape == (1, 5, env.num_actions) and res["best_held"].shape == (2,)
+    d = played[0].reshape(2, 3, *played[0].shape[1:])  # (entry, candidate, decision, action)
+    assert torch.equal(d[0], d[1])  # both entries play each candidate's offsets
+    assert not d[0, :2].any() and d[0, 2].abs().min() > 0  # the start twice, then a random candidate
+
+
+def test_the_folded_bias_shifts_the_policy_output_by_the_offset(tool, tmp_path):
+    import json
+
+    src = "assets/policies/proactive_soft.pt"
+    bias = torch.linspace(-0.3, 0.3, 17)
+    out = str(tmp_path / "biased.pt")
+    tool.fold_output_bias(src, bias, out, {"by": "test"})
+    obs = torch.randn(8, 305)
+    with torch.no_grad():
+        shift = torch.jit.load(out)(obs) - torch.jit.load(src)(obs)
+    torch.testing.assert_close(shift, bias.expand(8, -1), atol=1e-5, rtol=0)
+    info = json.load(open(tmp_path / "biased.json"))
+    assert info["ppo"]["env"]["handover_wrist"] == "path" and len(info["output_bias"]["bias"]) == 17

@@ -2,7 +2,7 @@
 
     python tools/grasp_search.py BANK [--shape sphere] [--count 16] [--first 0] [--candidates 64] [--iters 8]
                                  [--blocks 5] [--policy POLICY] [--signed] [--thumb-x] [--std 0.5] [--sphere-radius R]
-                                 [--json OUT]
+                                 [--shared [--write-policy OUT.pt]] [--held-weight 10] [--json OUT]
 
 The proactive environment replays bank entries along their recorded wrist paths (as the held-out replays of
 TRAINING.md do). For each of --count entries (of --shape, or of any shape, from the --first of them on) it keeps
@@ -10,13 +10,19 @@ TRAINING.md do). For each of --count entries (of --shape, or of any shape, from 
 action offsets delta[t] (num_actions each): the envs act policy(obs) + delta[t] with --policy
 (closed loop, the search starts from that brain: candidates 0 and 1 of the first round are the brain itself), or
 delta[t] alone without one. The offsets are held for --blocks equal stretches of the episode (5: one offset per
-5 decisions of the 25, 0.2 s). Each round every candidate plays one episode; the score is 10 x held at the end +
-the episode's return; the --elite best set the next mean and spread; the next round's candidate 0 is the best so
-far and candidate 1 the mean. An entry counts as holdable once any candidate held it. --sphere-radius R replays
-the spheres with that radius [m] (objects.json: 0.035; the mass kept, as tools/sphere_probe.py does): a control,
-where the brain holds some spheres. The JSON's held_by_start counts what round 1's candidate 0 held (the brain, or
-no offsets without --policy), holdable what any candidate held. --thumb-x gives the search the 18th action, the
-thumb's TMC.x (ProactiveConfig.thumb_x_action; without --policy, whose brain has 17).
+5 decisions of the 25, 0.2 s). Each round every candidate plays one episode; the score is 10 (--held-weight) x
+held at the end + the episode's return; the --elite best set the next mean and spread; the next round's candidate
+0 is the best so far and candidate 1 the mean. An entry counts as holdable once any candidate held it.
+--sphere-radius R replays the spheres with that radius [m] (objects.json: 0.035; the mass kept, as
+tools/sphere_probe.py does): a control, where the brain holds some spheres. The JSON's held_by_start counts
+what round 1's candidate 0 held (the brain, or no offsets without --policy), holdable what any candidate held.
+--thumb-x gives the search the 18th action, the thumb's TMC.x (ProactiveConfig.thumb_x_action; without --policy,
+whose brain has 17).
+
+--shared (session 28) runs one search for all the entries together: candidate c plays the same offsets on every
+entry, scored by the sum over the entries; with --blocks 1 its offset is one constant added to every action, which
+--write-policy OUT.pt folds into the policy's last bias (a cross-entropy fine-tune of those 17 numbers, aimed at
+the held count itself rather than PPO's reward). Check such a policy on hand-overs it was not searched on.
 
 What it answers: whether a hand-over the brain drops could be held at all by some finger motion, that is, whether
 the proactive brain or the hand-over (the hand, its physics, what the reactive brain delivers) limits the
@@ -44,7 +50,10 @@ wp.config.log_level = wp.LOG_WARNING
 
 
 def pick_entries(bank: dict, shape: str | None, first: int, count: int) -> np.ndarray:
-    """Indices (in the file) of count entries of the shape (any with None), from the first-th of them on."""
+    """Indices (in the file) of count entries of the shape (any with None; "cube,prism": count of each), from the
+    first-th of them on."""
+    if shape is not None and "," in shape:
+        return np.concatenate([pick_entries(bank, s, first, count) for s in shape.split(",")])
     idx = np.arange(len(bank["shape"]))
     if shape is not None:
         idx = idx[bank["shape"] == SHAPES.index(shape)]
@@ -92,29 +101,36 @@ def episode(env, policy, delta: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
 
 
 def search(env, policy, entries: int, candidates: int, iters: int, elite: int, std: float, blocks: int, seed: int,
-           log=print) -> dict:
-    """The cross-entropy search of the module's docstring over env (entries x candidates envs, entry-major)."""
+           log=print, shared: bool = False, held_weight: float = 10.0) -> dict:
+    """The cross-entropy search of the module's docstring over env (entries x candidates envs, entry-major): one
+    search per entry, or with shared one offset sequence for all entries at once (candidate c plays the same offsets
+    on every entry; its score is the sum over the entries)."""
     gen = torch.Generator().manual_seed(seed)
     steps, a = env.max_episode_length, env.num_actions
     block_of = torch.arange(steps) * blocks // steps  # decision -> its block
-    mean = torch.zeros(entries, blocks, a)
-    spread = torch.full((entries, blocks, a), std)
-    best_delta = torch.zeros(entries, blocks, a)
-    best = torch.full((entries,), -float("inf"))
+    groups = 1 if shared else entries  # searches run side by side
+    mean = torch.zeros(groups, blocks, a)
+    spread = torch.full((groups, blocks, a), std)
+    best_delta = torch.zeros(groups, blocks, a)
+    best = torch.full((groups,), -float("inf"))
+    best_held = np.zeros(entries, dtype=bool)  # each entry under its group's best offsets so far
     first_held = np.full(entries, -1)
     brain_held = replay_agrees = None
     for it in range(iters):
-        delta = (mean[:, None] + torch.randn(entries, candidates, blocks, a, generator=gen) * spread[:, None])
+        delta = (mean[:, None] + torch.randn(groups, candidates, blocks, a, generator=gen) * spread[:, None])
         delta = delta.clamp(-2.0, 2.0)
         delta[:, 0], delta[:, 1] = best_delta, mean
-        held, ret = episode(env, policy, delta[:, :, block_of].reshape(entries * candidates, steps, a))
+        played = delta.expand(entries, -1, -1, -1) if shared else delta
+        held, ret = episode(env, policy, played[:, :, block_of].reshape(entries * candidates, steps, a))
         held = held.reshape(entries, candidates)
-        score = torch.as_tensor(10.0 * held + ret.reshape(entries, candidates), dtype=torch.float32)
+        score = torch.as_tensor(held_weight * held + ret.reshape(entries, candidates), dtype=torch.float32)
         if it == 0:  # candidates 0 and 1 both play the start (the brain, or no offsets): a replay is deterministic
             brain_held = held[:, 0].copy()
             replay_agrees = bool((held[:, 0] == held[:, 1]).all() and torch.equal(score[:, 0], score[:, 1]))
         first_held[(first_held < 0) & held.any(1)] = it
-        top = score.topk(elite, dim=1).indices  # (entries, elite)
+        if shared:
+            score = score.sum(0, keepdim=True)
+        top = score.topk(elite, dim=1).indices  # (groups, elite)
         chosen = torch.gather(delta, 1, top[:, :, None, None].expand(-1, -1, blocks, a))
         mean = chosen.mean(1)
         spread = (0.5 * spread + 0.5 * chosen.std(1)).clamp(min=0.05)
@@ -122,9 +138,32 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
         better = round_best > best
         best = torch.where(better, round_best, best)
         best_delta[better] = chosen[better, 0]
+        top0 = top[:, 0].numpy()
+        now = held[np.arange(entries), top0[0] if shared else top0]
+        best_held = np.where(better.numpy()[0] if shared else better.numpy(), now, best_held)
         log(f"round {it + 1}/{iters}: holdable {int((first_held >= 0).sum())}/{entries}, "
-            f"held this round {int(held.any(1).sum())}, by the best so far {int(held[:, 0].sum())}")
-    return {"brain_held": brain_held, "first_held_round": first_held, "replay_agrees": replay_agrees}
+            f"held this round {int(held.any(1).sum())}, by the best so far {int(best_held.sum())}")
+    return {"brain_held": brain_held, "first_held_round": first_held, "replay_agrees": replay_agrees,
+            "best_delta": best_delta, "best_held": best_held}
+
+
+def fold_output_bias(policy_path: str, bias, out_path: str, note: dict) -> None:
+    """policy_path's TorchScript policy with bias (num_actions,) added to its last layer's bias (the offset the
+    shared search found, played at every decision, is then the policy's own output), written to out_path, and the
+    JSON beside the policy copied beside it with note added as "output_bias"."""
+    policy = torch.jit.load(policy_path, map_location="cpu")
+    last = [p for n, p in policy.named_parameters() if n.endswith("bias")][-1]
+    bias = torch.as_tensor(bias, dtype=last.dtype)
+    if last.shape != bias.shape:
+        raise SystemExit(f"the policy's last bias has shape {tuple(last.shape)}, the offsets {tuple(bias.shape)}")
+    with torch.no_grad():
+        last += bias
+    torch.jit.save(policy, out_path)
+    meta = os.path.splitext(policy_path)[0] + ".json"
+    info = json.load(open(meta)) if os.path.isfile(meta) else {}
+    info["output_bias"] = {**note, "bias": [round(float(b), 6) for b in bias]}
+    with open(os.path.splitext(out_path)[0] + ".json", "w") as f:
+        json.dump(info, f, indent=1)
 
 
 def main(argv=None) -> int:
@@ -138,7 +177,7 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("bank")
-    p.add_argument("--shape", default=None, choices=SHAPES)
+    p.add_argument("--shape", default=None, help=f"one of {', '.join(SHAPES)}, or several with commas")
     p.add_argument("--first", type=int, default=0)
     p.add_argument("--count", type=int, default=16)
     p.add_argument("--candidates", type=int, default=64)
@@ -153,6 +192,10 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--device", default="cpu")
     p.add_argument("--sphere-radius", type=float, default=None)
+    p.add_argument("--held-weight", type=float, default=10.0, help="the score's weight of held at the end")
+    p.add_argument("--shared", action="store_true", help="one offset sequence for all the entries (module docstring)")
+    p.add_argument("--write-policy", default=None, metavar="OUT.pt",
+                   help="with --shared, --blocks 1 and --policy: the policy with the best offset in its output bias")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     if a.sphere_radius is not None:
@@ -165,6 +208,11 @@ def main(argv=None) -> int:
         raise SystemExit("--thumb-x searches without a --policy (the shipped brains have 17 actions)")
     if a.blocks < 1:
         raise SystemExit("--blocks must be at least 1")
+    if a.write_policy and not (a.shared and a.blocks == 1 and a.policy):
+        raise SystemExit("--write-policy needs --shared, --blocks 1 and a --policy (one offset for every decision)")
+    for name in (a.shape or SHAPES[0]).split(","):
+        if name not in SHAPES:
+            raise SystemExit(f"--shape {name!r} is not one of {', '.join(SHAPES)}")
     bank = handover_bank.load(a.bank)
     if "palm_vel" not in bank:
         raise SystemExit(f"{a.bank!r} has no wrist path (format 2, `warp-hand handover --record`)")
@@ -190,22 +238,33 @@ def main(argv=None) -> int:
         if not (order // a.candidates == np.arange(env.num_envs) // a.candidates).all():
             raise SystemExit("the environment does not replay the entries in the order written")
         res = search(env, policy, len(idx), a.candidates, a.iters, a.elite, a.std, a.blocks, a.seed,
-                     log=lambda s: print(s, file=sys.stderr, flush=True))
+                     log=lambda s: print(s, file=sys.stderr, flush=True), shared=a.shared,
+                     held_weight=a.held_weight)
     shapes = bank["shape"][idx]
     held_by_bank = bank["held"][idx].astype(bool)
     holdable = res["first_held_round"] >= 0
     out = {"bank": a.bank, "entries": idx.tolist(), "shape": a.shape, "candidates": a.candidates, "iters": a.iters,
-           "elite": a.elite, "std": a.std, "blocks": a.blocks, "policy": a.policy, "signed": a.signed,
-           "thumb_x": a.thumb_x, "seed": a.seed, "sphere_radius": a.sphere_radius, "wall_s": round(time.time() - t0, 1),
+           "elite": a.elite, "std": a.std, "blocks": a.blocks, "held_weight": a.held_weight, "policy": a.policy,
+           "signed": a.signed, "thumb_x": a.thumb_x, "seed": a.seed, "sphere_radius": a.sphere_radius,
+           "wall_s": round(time.time() - t0, 1),
            "replay_agrees": res["replay_agrees"], "held_when_recorded": int(held_by_bank.sum()),
            "held_by_start": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
            "per_shape": {}, "first_held_round": res["first_held_round"].tolist(),
-           "brain_held": res["brain_held"].astype(int).tolist()}
+           "brain_held": res["brain_held"].astype(int).tolist(), "shared": a.shared,
+           "best_held": res["best_held"].astype(int).tolist(),
+           "best_offsets": np.round(res["best_delta"].numpy(), 5).tolist()}
     for k, name in enumerate(SHAPES):
         sel = shapes == k
         if sel.any():
             out["per_shape"][name] = {"count": int(sel.sum()), "held_by_start": int(res["brain_held"][sel].sum()),
-                                      "holdable": int(holdable[sel].sum())}
+                                      "holdable": int(holdable[sel].sum()),
+                                      "held_by_best": int(res["best_held"][sel].sum())}
+    if a.write_policy:
+        fold_output_bias(a.policy, res["best_delta"][0, 0], a.write_policy,
+                         {"by": "tools/grasp_search.py --shared --blocks 1", "bank": a.bank, "entries": idx.tolist(),
+                          "candidates": a.candidates, "iters": a.iters, "elite": a.elite, "std": a.std, "seed": a.seed,
+                          "held_weight": a.held_weight,
+                          "held_by_start": int(res["brain_held"].sum()), "held_by_best": int(res["best_held"].sum())})
     print(json.dumps(out))
     if a.json:
         write_text_atomic(a.json, json.dumps(out, indent=1))
