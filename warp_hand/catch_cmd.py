@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .asset_files import HAND_KINDS
-from .catching import SHAPES, ThrowError, make_throws, run_catches
+from .catching import SHAPES, ThrowError, make_throws, run_catches, run_tries
 from .output_dir import check_out_dir, staged_output
 from .policies import PolicyError, load_brains
 
@@ -44,6 +44,12 @@ def add_parser(sub) -> None:
     c.add_argument("--no-video", action="store_true")
     c.add_argument("--throws", type=int, default=1, help="throws run as parallel envs (batch mode when > 1)")
     c.add_argument("--videos", type=int, default=3, help="batch mode: videos of the first this many throws")
+    c.add_argument("--tries", type=int, default=1,
+                   help="play each throw this many times side by side and keep the first that holds: try 1 is the "
+                        "brains themselves, the others add a constant offset to the arm's and the fingers' actions "
+                        "(a search over the brains' motion, not their own catch rate; default 1)")
+    c.add_argument("--try-std", type=float, nargs=2, default=(0.1, 0.2), metavar=("ARM", "FINGERS"),
+                   help="the spread of those offsets on the reactive and the proactive actions (default 0.1 0.2)")
     c.add_argument("--no-progress", action="store_true")
 
 
@@ -54,6 +60,10 @@ def check_args(a) -> None:
         raise CatchError(f"--throws must be at least 1, not {a.throws}")
     if a.videos < 0:
         raise CatchError(f"--videos must be at least 0, not {a.videos}")
+    if not 1 <= a.tries <= 64:
+        raise CatchError(f"--tries must be within 1 to 64, not {a.tries}")
+    if min(a.try_std) < 0 or max(a.try_std) > 1:
+        raise CatchError(f"--try-std must be within 0 to 1, not {' '.join(map(str, a.try_std))}")
     why = check_out_dir(a.out)
     if why:
         raise CatchError(why)
@@ -92,8 +102,11 @@ def run_catch_cmd(a) -> int:
             bar.n = t
             bar.refresh()
 
-    run = run_catches(throws, *brains, hand=a.hand, device=a.device, record=record, fps=a.fps, seed=a.seed,
-                      progress=progress)
+    kw = dict(hand=a.hand, device=a.device, record=record, fps=a.fps, seed=a.seed, progress=progress)
+    if a.tries > 1:
+        run = run_tries(throws, *brains, tries=a.tries, std=tuple(a.try_std), **kw)
+    else:
+        run = run_catches(throws, *brains, **kw)
     if bar is not None:
         bar.close()
     out = Path(a.out)
@@ -102,14 +115,19 @@ def run_catch_cmd(a) -> int:
     res = run["results"]
     contact = res[0]["first_contact_s"]
     caught = sum(r["caught"] for r in res)
+    tried = ""
+    if a.tries > 1:
+        first = sum(r["caught"] and r["try"] == 0 for r in res)
+        tried = (f" in {a.tries} tries each (the brains alone: {first})" if batch else
+                 f" (try {res[0]['try'] + 1} of {a.tries}; {res[0]['tries_held']} held)")
     if batch:
-        print(f"caught {caught} of {len(res)} throws ({100.0 * caught / len(res):.1f}%); "
-              f"real-time factor {run['real_time_factor']:.2f} for {len(res)} envs; wrote {', '.join(written)} "
-              f"to {out}/")
+        print(f"caught {caught} of {len(res)} throws ({100.0 * caught / len(res):.1f}%){tried}; "
+              f"real-time factor {run['real_time_factor']:.2f} for {len(res) * a.tries} envs; wrote "
+              f"{', '.join(written)} to {out}/")
     else:
         r = res[0]
         print(f"{r['shape']} thrown from {r['start_m']} at {r['horizontal_speed_m_s']} m/s: "
-              f"{'caught' if r['caught'] else 'not caught'}; first contact "
+              f"{'caught' if r['caught'] else 'not caught'}{tried}; first contact "
               f"{'never' if contact is None else f'at {contact:.3f} s'}, "
               f"held {r['held_s']:.3f} s; simulated {run['sim_s']:.2f} s at {run['real_time_factor']:.2f}x real "
               f"time; wrote {', '.join(written)} to {out}/")
@@ -125,7 +143,8 @@ def _write_outputs(tmp: Path, a, run: dict, throws, videos: int, batch: bool) ->
     written = []
     meta = {"hand": a.hand, "meta": a.meta, "proactive": a.proactive, "policies": a.policies or "shipped",
             "seed": a.seed, "device": a.device, "fps": a.fps, "sim_s": run["sim_s"], "wall_s": run["wall_s"],
-            "real_time_factor": run["real_time_factor"], "num_envs": len(throws)}
+            "real_time_factor": run["real_time_factor"], "num_envs": len(throws) * a.tries, "tries": a.tries,
+            "try_std": list(a.try_std) if a.tries > 1 else None}
     rec = frames["q"].shape[1]  # recorded envs
     np.savez_compressed(tmp / "frames.npz", joint_names=np.array(spec.link_names), **frames)
     written.append("frames.npz")

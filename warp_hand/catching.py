@@ -5,6 +5,9 @@ pipeline, and this module samples what happens into animation frames.
 Frames are sampled from the 1 kHz simulation at the nearest millisecond to each frame time (1/fps
 apart). The arm is kinematic and moves once per 17 ms tick; its angles are interpolated linearly over
 the tick, as the wrist follows it in the simulation.
+
+run_tries (`warp-hand catch --tries K`) plays each throw K times side by side, the brains themselves and K - 1
+variants with constant offsets on their actions, and keeps the first that holds.
 """
 from __future__ import annotations
 
@@ -193,3 +196,46 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
 
 def _seconds(ms) -> float | None:
     return float(ms) / 1000.0 if ms >= 0 else None
+
+
+def offset_tries(policy, tries: int, std: float, seed: int):
+    """policy with a constant offset added to its actions in every env but the first of each throw's `tries` (env e
+    is try e % tries of throw e // tries: try 0 plays the brain itself): one offset per env, drawn from N(0, std)
+    on the CPU (a generator seeded with seed) at the first call and held for the whole throw, so the motion stays
+    as smooth as the brain's. Its attributes (env_overrides) are kept."""
+    gen = torch.Generator().manual_seed(seed)
+    offsets = {}  # per batch size (the timing environment also calls a brain on a batch of two to check it)
+
+    def act(obs: torch.Tensor) -> torch.Tensor:
+        a = policy(obs)
+        if a.shape[0] not in offsets:
+            o = std * torch.randn(a.shape, generator=gen)
+            o[::tries] = 0.0
+            offsets[a.shape[0]] = o.to(a.device)
+        return a + offsets[a.shape[0]]
+
+    act.__dict__.update(getattr(policy, "__dict__", {}))
+    return act
+
+
+def run_tries(throws: list[Throw], reactive, proactive, meta, tries: int, std: tuple[float, float],
+              record: int = 1, seed: int = 0, **kw) -> dict:
+    """Each throw played `tries` times side by side (run_catches' envs throw-major): the first try by the brains
+    themselves, the others with constant offsets on the reactive and proactive actions of std[0] and std[1]
+    (offset_tries; the meta brain as it is). Returns run_catches' dict with, for each throw, the row and the frames
+    of its first try that held (try 0 where none held), "try" (which) and "tries_held" (how many held) added to
+    the row; the frames of the first `record` throws. This searches the brains' motion in the simulator, as an
+    animator would retake a shot: a throw caught on a later try is not the brains' own catch."""
+    if tries < 1:
+        raise ValueError(f"tries must be at least 1, not {tries}")
+    played = [th for th in throws for _ in range(tries)]
+    re, pro = (offset_tries(p, tries, sd, seed + k) for k, (p, sd) in enumerate(zip((reactive, proactive), std)))
+    run = run_catches(played, re, pro, meta, record=min(record, len(throws)) * tries, seed=seed, **kw)
+    caught = np.array([r["caught"] for r in run["results"]]).reshape(len(throws), tries)
+    pick = np.where(caught.any(1), caught.argmax(1), 0)  # each throw's first try that held
+    chosen = np.arange(len(throws)) * tries + pick
+    results = [{**run["results"][e], "try": int(pick[i]), "tries_held": int(caught[i].sum())}
+               for i, e in enumerate(chosen)]
+    rec = run["frames"]["q"].shape[1] // tries  # throws recorded
+    frames = {k: (v if k == "t" else v[:, chosen[:rec]]) for k, v in run["frames"].items()}
+    return {**run, "results": results, "frames": frames}
