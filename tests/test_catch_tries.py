@@ -48,7 +48,9 @@ def test_catch_with_tries_on_the_skeleton_hand(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["try"] == 0 and summary["tries"] == 2 and summary["num_envs"] == 2
     assert summary["tries_held"] == 2 * summary["caught"]
-    assert "(try 1 of 2;" in capsys.readouterr().out
+    said = capsys.readouterr().out
+    expected = "caught on try 1 of 2 (2 of the 2 held)" if summary["caught"] else "not caught in 2 tries"
+    assert expected in said
 
 
 @pytest.mark.parametrize("extra, message", [(["--tries", "0"], "--tries must be within 1 to 64"),

@@ -118,8 +118,12 @@ def run_catch_cmd(a) -> int:
     tried = ""
     if a.tries > 1:
         first = sum(r["caught"] and r["try"] == 0 for r in res)
-        tried = (f" in {a.tries} tries each (the brains alone: {first})" if batch else
-                 f" (try {res[0]['try'] + 1} of {a.tries}; {res[0]['tries_held']} held)")
+        if batch:
+            tried = f" in {a.tries} tries each (the brains alone: {first})"
+        elif res[0]["caught"]:
+            tried = f" on try {res[0]['try'] + 1} of {a.tries} ({res[0]['tries_held']} of the {a.tries} held)"
+        else:
+            tried = f" in {a.tries} tries"
     if batch:
         print(f"caught {caught} of {len(res)} throws ({100.0 * caught / len(res):.1f}%){tried}; "
               f"real-time factor {run['real_time_factor']:.2f} for {len(res) * a.tries} envs; wrote "
