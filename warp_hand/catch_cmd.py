@@ -48,8 +48,8 @@ def add_parser(sub) -> None:
                    help="play each throw this many times side by side and keep the first that holds: try 1 is the "
                         "brains themselves, the others add a constant offset to the arm's and the fingers' actions "
                         "(a search over the brains' motion, not their own catch rate; default 1)")
-    c.add_argument("--try-std", type=float, nargs=2, default=(0.1, 0.2), metavar=("ARM", "FINGERS"),
-                   help="the spread of those offsets on the reactive and the proactive actions (default 0.1 0.2)")
+    c.add_argument("--try-std", type=float, nargs=2, default=(0.2, 0.2), metavar=("ARM", "FINGERS"),
+                   help="the spread of those offsets on the reactive and the proactive actions (default 0.2 0.2)")
     c.add_argument("--no-progress", action="store_true")
 
 
