@@ -109,6 +109,7 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
     steps, a = env.max_episode_length, env.num_actions
     block_of = torch.arange(steps) * blocks // steps  # decision -> its block
     groups = 1 if shared else entries  # searches run side by side
+    group = np.zeros(entries, dtype=int) if shared else np.arange(entries)  # each entry's search
     mean = torch.zeros(groups, blocks, a)
     spread = torch.full((groups, blocks, a), std)
     best_delta = torch.zeros(groups, blocks, a)
@@ -120,8 +121,7 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
         delta = (mean[:, None] + torch.randn(groups, candidates, blocks, a, generator=gen) * spread[:, None])
         delta = delta.clamp(-2.0, 2.0)
         delta[:, 0], delta[:, 1] = best_delta, mean
-        played = delta.expand(entries, -1, -1, -1) if shared else delta
-        held, ret = episode(env, policy, played[:, :, block_of].reshape(entries * candidates, steps, a))
+        held, ret = episode(env, policy, delta[group][:, :, block_of].reshape(entries * candidates, steps, a))
         held = held.reshape(entries, candidates)
         score = torch.as_tensor(held_weight * held + ret.reshape(entries, candidates), dtype=torch.float32)
         if it == 0:  # candidates 0 and 1 both play the start (the brain, or no offsets): a replay is deterministic
@@ -138,9 +138,8 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
         better = round_best > best
         best = torch.where(better, round_best, best)
         best_delta[better] = chosen[better, 0]
-        top0 = top[:, 0].numpy()
-        now = held[np.arange(entries), top0[0] if shared else top0]
-        best_held = np.where(better.numpy()[0] if shared else better.numpy(), now, best_held)
+        now = held[np.arange(entries), top[:, 0].numpy()[group]]  # under each search's best of this round
+        best_held = np.where(better.numpy()[group], now, best_held)
         log(f"round {it + 1}/{iters}: holdable {int((first_held >= 0).sum())}/{entries}, "
             f"held this round {int(held.any(1).sum())}, by the best so far {int(best_held.sum())}")
     return {"brain_held": brain_held, "first_held_round": first_held, "replay_agrees": replay_agrees,
@@ -210,7 +209,7 @@ def main(argv=None) -> int:
         raise SystemExit("--blocks must be at least 1")
     if a.write_policy and not (a.shared and a.blocks == 1 and a.policy):
         raise SystemExit("--write-policy needs --shared, --blocks 1 and a --policy (one offset for every decision)")
-    for name in (a.shape or SHAPES[0]).split(","):
+    for name in a.shape.split(",") if a.shape else ():
         if name not in SHAPES:
             raise SystemExit(f"--shape {name!r} is not one of {', '.join(SHAPES)}")
     bank = handover_bank.load(a.bank)

@@ -117,8 +117,8 @@ def run_catch_cmd(a) -> int:
     caught = sum(r["caught"] for r in res)
     tried = ""
     if a.tries > 1:
-        first = sum(r["caught"] and r["try"] == 0 for r in res)
         if batch:
+            first = sum(r["caught"] and r["try"] == 0 for r in res)
             tried = f" in {a.tries} tries each (the brains alone: {first})"
         elif res[0]["caught"]:
             tried = f" on try {res[0]['try'] + 1} of {a.tries} ({res[0]['tries_held']} of the {a.tries} held)"

@@ -232,7 +232,7 @@ def run_tries(throws: list[Throw], reactive, proactive, meta, tries: int, std: t
     re, pro = (offset_tries(p, tries, sd, seed + k) for k, (p, sd) in enumerate(zip((reactive, proactive), std)))
     run = run_catches(played, re, pro, meta, record=min(record, len(throws)) * tries, seed=seed, **kw)
     caught = np.array([r["caught"] for r in run["results"]]).reshape(len(throws), tries)
-    pick = np.where(caught.any(1), caught.argmax(1), 0)  # each throw's first try that held
+    pick = caught.argmax(1)  # each throw's first try that held (0 where none did)
     chosen = np.arange(len(throws)) * tries + pick
     results = [{**run["results"][e], "try": int(pick[i]), "tries_held": int(caught[i].sum())}
                for i, e in enumerate(chosen)]
