@@ -74,9 +74,10 @@ def repeated_bank(bank: dict, idx: np.ndarray, times: int, path: str) -> None:
     handover_bank.save(path, arrays)
 
 
-def episode(env, policy, delta: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
+def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tuple[np.ndarray, np.ndarray]:
     """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)); held at the end
-    and the return (rewards summed until each env's episode ended)."""
+    and the return (rewards summed until each env's episode ended). With record, (obs, action played, live)
+    of every decision is appended to it (on the CPU; live: the env's episode had not ended before it)."""
     n = env.num_envs
     obs = env.reset()["policy"]
     ended = torch.zeros(n, dtype=torch.bool)
@@ -88,10 +89,13 @@ def episode(env, policy, delta: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
     while not ended.all():
         base = policy(obs) if policy is not None else zero
         k = min(t, delta.shape[1] - 1)
-        with torch.inference_mode():
-            out, reward, _, _ = env.step(base + delta[:, k])
-        obs = out["policy"]
+        action = base + delta[:, k]
         live = ~ended
+        if record is not None:
+            record.append((obs.cpu().clone(), action.cpu().clone(), live.clone()))
+        with torch.inference_mode():
+            out, reward, _, _ = env.step(action)
+        obs = out["policy"]
         ret += torch.where(live, reward.cpu(), torch.zeros(n))
         done = env.last_done.cpu() & live
         held |= env.last_flags["held_at_end"].cpu() & done

@@ -1,0 +1,52 @@
+"""tools/clone_offsets.py: the replay of a grasp search's offsets plays what the search played, and the fit moves
+the policy towards its targets."""
+import json
+
+import numpy as np
+import torch
+from conftest import load_tool
+
+BANK = "assets/handover/pipeline_path_s5.npz"
+POLICY = "assets/policies/proactive_skeleton.pt"
+
+
+def test_the_fit_moves_the_policy_towards_its_targets():
+    tool = load_tool("clone_offsets")
+    policy = torch.jit.load(POLICY)
+    gen = torch.Generator().manual_seed(0)
+    stats = dict(policy.obs_normalizer.named_buffers())  # observations like the ones it was trained on
+    obs = stats["_mean"] + stats["_std"] * torch.randn(256, 305, generator=gen)
+    with torch.no_grad():
+        start = policy(obs)
+    target = start + 0.3  # every action 0.3 higher
+    weight = torch.ones(256)
+    weight[128:] = 0.0  # rows of weight 0 do not count
+    losses = tool.fit(policy, obs, target, weight, epochs=30, lr=1e-3, batch=64, log=lambda m: None)
+    assert losses[-1] < 0.1 * losses[0]
+    with torch.no_grad():
+        moved = policy(obs) - start
+    assert moved[:128].mean() > 0.25  # most of the way to +0.3 on the rows fitted
+    assert not any(p.requires_grad for p in policy.parameters())  # handed back frozen
+
+
+def test_a_search_replayed_one_env_each_holds_what_it_held(tmp_path):
+    search = load_tool("grasp_search")
+    tool = load_tool("clone_offsets")
+    found = tmp_path / "search.json"
+    # 2 cube hand-overs, 3 candidates, 1 round: the brain twice and one random offset sequence each; the best kept
+    assert search.main([BANK, "--shape", "cube", "--count", "2", "--candidates", "3", "--elite", "2", "--iters", "1",
+                        "--std", "0.8", "--policy", POLICY, "--hand", "skeleton", "--json", str(found)]) == 0
+    s = json.loads(found.read_text())
+    assert np.abs(np.asarray(s["best_offsets"])).sum() > 0 or s["best_held"] == s["brain_held"]
+    out, report = tmp_path / "cloned.pt", tmp_path / "report.json"
+    assert tool.main([str(found), "--out", str(out), "--epochs", "2", "--hand", "skeleton", "--json",
+                      str(report)]) == 0
+    r = json.loads(report.read_text())
+    assert r["replay_mismatch"] == []  # 2 envs replay what 6 envs played in the search
+    assert r["held_replayed"] == r["held_by_search"] == sum(s["best_held"])
+    assert r["demonstrations"] == r["held_replayed"] and r["decisions"] > 0
+    from train.run import load_proactive_policy
+
+    act = load_proactive_policy(str(out), 305)
+    assert act(torch.zeros(3, 305)).shape == (3, 17)
+    assert json.loads((tmp_path / "cloned.json").read_text())["cloned"]["entries"] == s["entries"]
