@@ -50,3 +50,21 @@ def test_a_search_replayed_one_env_each_holds_what_it_held(tmp_path):
     act = load_proactive_policy(str(out), 305)
     assert act(torch.zeros(3, 305)).shape == (3, 17)
     assert json.loads((tmp_path / "cloned.json").read_text())["cloned"]["entries"] == s["entries"]
+
+
+def test_a_noiseless_replay_of_a_search_holds_what_it_held_in_every_copy(tmp_path):
+    search = load_tool("grasp_search")
+    tool = load_tool("noisy_replay")
+    found = tmp_path / "search.json"
+    # 2 candidates, 1 round: the search plays the brain alone; of these two cubes it holds the first only
+    assert search.main([BANK, "--shape", "cube", "--count", "2", "--candidates", "2", "--elite", "2", "--iters", "1",
+                        "--policy", POLICY, "--hand", "skeleton", "--json", str(found)]) == 0
+    assert json.loads(found.read_text())["brain_held"] == [1, 0]
+    report = tmp_path / "noisy.json"
+    assert tool.main([str(found), "--sigma", "0", "1.0", "--copies", "3", "--hand", "skeleton",
+                      "--json", str(report)]) == 0
+    quiet, loud = json.loads(report.read_text())["results"]
+    for name in ("search", "brain"):  # without noise every copy holds where the search's replays held
+        assert quiet[name]["both"] == {"entries": 1, "held": 3, "of": 3}
+        assert quiet[name]["neither"] == {"entries": 1, "held": 0, "of": 3}
+    assert loud["brain"]["both"]["held"] < 3  # noise as large as the actions themselves loses the hold
