@@ -104,9 +104,7 @@ def fit(policy, obs: torch.Tensor, target: torch.Tensor, weight: torch.Tensor, e
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.config import default_config
-    from warp_hand.train.curriculum import ShapeCurriculum
-    from warp_hand.train.run import load_proactive_policy, make_env
+    from warp_hand.train.run import load_proactive_policy
 
     from warp_hand.envs import handover_bank
     from warp_hand.output_dir import write_text_atomic
@@ -129,12 +127,7 @@ def main(argv=None) -> int:
     idx, n = s["entries"], len(s["entries"])
     t0 = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "bank.npz")
-        grasp_search.repeated_bank(bank, idx, 1, path)
-        env_cfg = {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"}
-        env = make_env("proactive", n, a.device, a.seed, a.hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
-                       {**default_config("proactive").env, **env_cfg})
-        env.auto_reset = False
+        env = grasp_search.replay_env(bank, idx, 1, tmp, a.hand, a.device, a.seed)
         brain = load_proactive_policy(s["policy"], env.obs_dim)
         if env.num_actions != s["offsets"].shape[2]:
             raise SystemExit("the searches' offsets do not match the environment's action count")

@@ -74,6 +74,24 @@ def repeated_bank(bank: dict, idx: np.ndarray, times: int, path: str) -> None:
     handover_bank.save(path, arrays)
 
 
+def replay_env(bank: dict, idx: np.ndarray, times: int, folder: str, hand: str, device: str, seed: int = 0,
+               extra: dict | None = None):
+    """The proactive environment (auto reset off) whose env e replays entry idx[e // times] of bank along its
+    recorded wrist path, with the env settings extra on top; the repeated bank is written into folder."""
+    from warp_hand.train.config import default_config
+    from warp_hand.train.curriculum import ShapeCurriculum
+    from warp_hand.train.run import make_env
+
+    path = os.path.join(folder, "bank.npz")
+    repeated_bank(bank, idx, times, path)
+    cfg = {**default_config("proactive").env, "handover_bank": path, "handover_bank_order": "in_order",
+           "handover_wrist": "path", **(extra or {})}
+    env = make_env("proactive", len(idx) * times, device, seed, hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3),
+                   {}, cfg)
+    env.auto_reset = False
+    return env
+
+
 def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tuple[np.ndarray, np.ndarray]:
     """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)); held at the end
     and the return (rewards summed until each env's episode ended). With record, (obs, action played, live)
@@ -170,9 +188,7 @@ def fold_output_bias(policy_path: str, bias, out_path: str, note: dict) -> None:
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.config import default_config
-    from warp_hand.train.curriculum import ShapeCurriculum
-    from warp_hand.train.run import load_proactive_policy, make_env
+    from warp_hand.train.run import load_proactive_policy
 
     from warp_hand.envs import handover_bank
     from warp_hand.envs.proactive import num_actions
@@ -222,17 +238,10 @@ def main(argv=None) -> int:
     idx = pick_entries(bank, a.shape, a.first, a.count)
     t0 = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "bank.npz")
-        repeated_bank(bank, idx, a.candidates, path)
-        env_cfg = {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"}
-        if a.signed:
-            env_cfg["signed_actions"] = True
+        extra = {"signed_actions": True} if a.signed else {}
         if a.thumb_x:
-            env_cfg["thumb_x_action"] = True
-        cfg = default_config("proactive")
-        env = make_env("proactive", len(idx) * a.candidates, a.device, a.seed, a.hand,
-                       ShapeCurriculum(starts=(0, 0, 0), lesson=3), {}, {**cfg.env, **env_cfg})
-        env.auto_reset = False
+            extra["thumb_x_action"] = True
+        env = replay_env(bank, idx, a.candidates, tmp, a.hand, a.device, a.seed, extra)
         policy = load_proactive_policy(a.policy, env.obs_dim) if a.policy else None
         if policy is not None and env.num_actions != num_actions(policy.env_overrides):
             raise SystemExit("the policy's action count does not match the environment's")

@@ -41,9 +41,7 @@ def line(groups: dict) -> str:
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.config import default_config
-    from warp_hand.train.curriculum import ShapeCurriculum
-    from warp_hand.train.run import load_proactive_policy, make_env
+    from warp_hand.train.run import load_proactive_policy
 
     from warp_hand.envs import handover_bank
     from warp_hand.output_dir import write_text_atomic
@@ -65,12 +63,7 @@ def main(argv=None) -> int:
     gen = torch.Generator().manual_seed(a.seed)
     out = {"searches": a.searches, "copies": k, "seed": a.seed, "results": []}
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "bank.npz")
-        grasp_search.repeated_bank(bank, idx, k, path)
-        env = make_env("proactive", n * k, a.device, 0, a.hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
-                       {**default_config("proactive").env, "handover_bank": path, "handover_bank_order": "in_order",
-                        "handover_wrist": "path"})
-        env.auto_reset = False
+        env = grasp_search.replay_env(bank, idx, k, tmp, a.hand, a.device)
         brain = load_proactive_policy(s["policy"], env.obs_dim)
         steps = env.max_episode_length
         block_of = torch.arange(steps) * s["blocks"] // steps
