@@ -7,8 +7,8 @@ hand-over is replayed --copies times along its recorded wrist path, twice over: 
 added to the policy's actions, and with the policy alone; each decision's every action gets fresh N(0, sigma)
 noise on top (sigma 0.02 is about 1 degree a decision, 0.05 about 3: the actions move their DOFs by a x 60 degrees).
 Reported per sigma: how many of the copies held, split by what held without noise (the search's best, the brain,
-both, neither; as the search recorded them). A hold that survives such noise is one a policy can learn to reach;
-one that does not is the search finding a lucky trajectory through a contact-rich, chaotic episode.
+both, neither; as the search recorded them). A hold that survives such noise leaves a policy some room to reach
+it; one that does not is the search finding a narrow path through a contact-rich, chaotic episode.
 """
 from __future__ import annotations
 
