@@ -1,5 +1,5 @@
-"""tools/clone_offsets.py: the replay of a grasp search's offsets plays what the search played, and the fit moves
-the policy towards its targets."""
+"""tools/clone_offsets.py and tools/noisy_replay.py: the replay of a grasp search's offsets plays what the search
+played, the fit moves the policy towards its targets, and noise reaches the replay."""
 import json
 
 import numpy as np

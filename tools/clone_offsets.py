@@ -14,9 +14,10 @@ fitted by Adam to
 (both targets clamped to [-1, 1], as the environment clamps its actions; an action past the bound its target sits
 at counts as on target) and written as a TorchScript policy, the JSON beside the start policy copied beside it (a
 "cloned" note added). The replay is checked against the search: an entry the search's best held but the replay
-does not (or the other way round) is reported (`replay_mismatch`) and is no demonstration. Last, the clone alone
-replays the same hand-overs (`held_by_clone`): what it learnt of the demonstrations themselves. Such flips happen: the
+does not (or the other way round) is reported (`replay_mismatch`) and is no demonstration. Such flips happen: the
 policy's matrix products round differently at another batch size, and a contact-rich episode amplifies that.
+Last, the clone alone replays the same hand-overs (`held_by_clone`): what it learnt of the demonstrations
+themselves.
 
 Check the result on hand-overs it was not fitted on (the held-out replay of TRAINING.md): the demonstrations are
 closed-loop episodes of offsets that hold one hand-over each, and the question is whether a network learns from
