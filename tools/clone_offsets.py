@@ -108,7 +108,6 @@ def main(argv=None) -> int:
     from warp_hand.train.run import load_proactive_policy
 
     from warp_hand.envs import handover_bank
-    from warp_hand.output_dir import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("searches", nargs="+", help="grasp_search.py --json files (per-entry searches around a policy)")
@@ -132,8 +131,7 @@ def main(argv=None) -> int:
         brain = load_proactive_policy(s["policy"], env.obs_dim)
         if env.num_actions != s["offsets"].shape[2]:
             raise SystemExit("the searches' offsets do not match the environment's action count")
-        steps = env.max_episode_length
-        block_of = torch.arange(steps) * s["blocks"] // steps
+        block_of = grasp_search.decision_blocks(env.max_episode_length, s["blocks"])
         record: list = []
         held, _ = grasp_search.episode(env, brain, s["offsets"][:, block_of], record)
         obs, act, live = stack(record)
@@ -158,18 +156,13 @@ def main(argv=None) -> int:
               f"{int(held_by_clone[demo].sum())} of {int(demo.sum())})", file=sys.stderr, flush=True)
     note = {"by": "tools/clone_offsets.py", "searches": a.searches, "bank": s["bank"], "entries": idx.tolist(),
             "demonstrations": int(demo.sum()), "anchor": a.anchor, "epochs": a.epochs, "lr": a.lr, "seed": a.seed}
-    meta = os.path.splitext(s["policy"])[0] + ".json"
-    info = json.load(open(meta)) if os.path.isfile(meta) else {}
-    info["cloned"] = note
-    write_text_atomic(os.path.splitext(a.out)[0] + ".json", json.dumps(info, indent=1))
+    grasp_search.write_policy_json(s["policy"], a.out, "cloned", note)
     out = {**note, "held_replayed": int(held.sum()), "held_by_search": int(s["best_held"].sum()),
            "held_by_clone": int(held_by_clone.sum()), "held_by_clone_of_demonstrations": int(held_by_clone[demo].sum()),
            "brain_held": int(s["brain_held"].sum()), "replay_mismatch": idx[mismatch].tolist(),
            "decisions": int(keep.sum()), "loss_first": losses[0], "loss_last": losses[-1],
            "wall_s": round(time.time() - t0, 1)}
-    print(json.dumps(out))
-    if a.json:
-        write_text_atomic(a.json, json.dumps(out, indent=1))
+    grasp_search.report(out, a.json)
     return 0
 
 

@@ -74,6 +74,32 @@ def repeated_bank(bank: dict, idx: np.ndarray, times: int, path: str) -> None:
     handover_bank.save(path, arrays)
 
 
+def decision_blocks(steps: int, blocks: int) -> torch.Tensor:
+    """Each of an episode's steps decisions -> its stretch of the episode (of blocks equal ones): the index that
+    spreads offsets held per stretch over the decisions."""
+    return torch.arange(steps) * blocks // steps
+
+
+def write_policy_json(policy_path: str, out_path: str, key: str, note: dict) -> None:
+    """The JSON beside policy_path (its training record; {} where there is none) with note added under key,
+    written beside out_path (OUT.pt -> OUT.json)."""
+    from warp_hand.output_dir import write_text_atomic
+
+    meta = os.path.splitext(policy_path)[0] + ".json"
+    info = json.load(open(meta)) if os.path.isfile(meta) else {}
+    info[key] = note
+    write_text_atomic(os.path.splitext(out_path)[0] + ".json", json.dumps(info, indent=1))
+
+
+def report(out: dict, path: str | None) -> None:
+    """out as one JSON line on stdout and, with path, indented into that file."""
+    from warp_hand.output_dir import write_text_atomic
+
+    print(json.dumps(out))
+    if path:
+        write_text_atomic(path, json.dumps(out, indent=1))
+
+
 def replay_env(bank: dict, idx: np.ndarray, times: int, folder: str, hand: str, device: str, seed: int = 0,
                extra: dict | None = None):
     """The proactive environment (auto reset off) whose env e replays entry idx[e // times] of bank along its
@@ -129,7 +155,7 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
     on every entry; its score is the sum over the entries)."""
     gen = torch.Generator().manual_seed(seed)
     steps, a = env.max_episode_length, env.num_actions
-    block_of = torch.arange(steps) * blocks // steps  # decision -> its block
+    block_of = decision_blocks(steps, blocks)
     groups = 1 if shared else entries  # searches run side by side
     group = np.zeros(entries, dtype=int) if shared else np.arange(entries)  # each entry's search
     mean = torch.zeros(groups, blocks, a)
@@ -180,11 +206,7 @@ def fold_output_bias(policy_path: str, bias, out_path: str, note: dict) -> None:
     with torch.no_grad():
         last += bias
     torch.jit.save(policy, out_path)
-    meta = os.path.splitext(policy_path)[0] + ".json"
-    info = json.load(open(meta)) if os.path.isfile(meta) else {}
-    info["output_bias"] = {**note, "bias": [round(float(b), 6) for b in bias]}
-    with open(os.path.splitext(out_path)[0] + ".json", "w") as f:
-        json.dump(info, f, indent=1)
+    write_policy_json(policy_path, out_path, "output_bias", {**note, "bias": [round(float(b), 6) for b in bias]})
 
 
 def main(argv=None) -> int:
@@ -192,7 +214,6 @@ def main(argv=None) -> int:
 
     from warp_hand.envs import handover_bank
     from warp_hand.envs.proactive import num_actions
-    from warp_hand.output_dir import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("bank")
@@ -277,9 +298,7 @@ def main(argv=None) -> int:
                           "candidates": a.candidates, "iters": a.iters, "elite": a.elite, "std": a.std, "seed": a.seed,
                           "held_weight": a.held_weight,
                           "held_by_start": int(res["brain_held"].sum()), "held_by_best": int(res["best_held"].sum())})
-    print(json.dumps(out))
-    if a.json:
-        write_text_atomic(a.json, json.dumps(out, indent=1))
+    report(out, a.json)
     return 0
 
 

@@ -13,7 +13,6 @@ it; one that does not is the search finding a narrow path through a contact-rich
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import tempfile
@@ -44,7 +43,6 @@ def main(argv=None) -> int:
     from warp_hand.train.run import load_proactive_policy
 
     from warp_hand.envs import handover_bank
-    from warp_hand.output_dir import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("searches", nargs="+")
@@ -65,8 +63,7 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         env = grasp_search.replay_env(bank, idx, k, tmp, a.hand, a.device)
         brain = load_proactive_policy(s["policy"], env.obs_dim)
-        steps = env.max_episode_length
-        block_of = torch.arange(steps) * s["blocks"] // steps
+        block_of = grasp_search.decision_blocks(env.max_episode_length, s["blocks"])
         for sigma in a.sigma:
             row = {"sigma": sigma}
             for name, offsets in (("search", s["offsets"]), ("brain", torch.zeros_like(s["offsets"]))):
@@ -77,9 +74,7 @@ def main(argv=None) -> int:
             out["results"].append(row)
             print(f"sigma {sigma}: " + "; ".join(f"{name} {line(row[name])}" for name in ("search", "brain")),
                   file=sys.stderr, flush=True)
-    print(json.dumps(out))
-    if a.json:
-        write_text_atomic(a.json, json.dumps(out, indent=1))
+    grasp_search.report(out, a.json)
     return 0
 
 
