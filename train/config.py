@@ -32,6 +32,10 @@ class PPOConfig:
     --init or --resume brings a larger one; 0: no cap. For the proactive brain, whose add-absolute actions
     turn any noise into closing (E|N(0, s)| x 60 degrees per decision), a learned std that grows with the
     entropy bonus makes the training episodes fists (TRAINING.md)."""
+    noise_correlation: float = 0.0
+    """> 0: each env's action noise is AR(1) across decisions with this correlation (train/noise.py): the same
+    N(mean, std) per decision, correlated over about (1 + rho) / (1 - rho) decisions; 0: rsl-rl's independent
+    draws."""
     num_steps_per_env: int = 24
     """Rollout length per env and iteration (ours: Table 6.1's buffer sizes are for one CPU env)."""
     num_mini_batches: int = 4
@@ -69,6 +73,9 @@ class PPOConfig:
 
     def _distribution(self) -> dict:
         cfg = {"class_name": "GaussianDistribution", "init_std": self.init_noise_std}
+        if self.noise_correlation > 0.0:
+            cfg = {"class_name": "warp_hand.train.noise:CorrelatedGaussianDistribution",
+                   "init_std": self.init_noise_std, "rho": self.noise_correlation}
         if self.max_noise_std > 0.0:
             cfg["std_range"] = (1e-6, self.max_noise_std)
         return cfg
@@ -114,6 +121,9 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
         values[key] = value
     if values["max_noise_std"] < 0.0:
         raise ValueError(f"config file {path!r}: max_noise_std must be >= 0 (0: no cap), not {values['max_noise_std']}")
+    if not 0.0 <= values["noise_correlation"] < 1.0:
+        raise ValueError(f"config file {path!r}: noise_correlation must lie in [0, 1), "
+                         f"not {values['noise_correlation']}")
     if values["desired_kl"] <= 0.0:
         raise ValueError(f"config file {path!r}: desired_kl must be > 0, not {values['desired_kl']}")
     if values["schedule"] not in ("fixed", "adaptive"):

@@ -1,0 +1,39 @@
+"""Temporally correlated exploration for PPO: rsl-rl's Gaussian with AR(1) noise across a rollout's decisions.
+
+rsl-rl draws each decision's action noise afresh. At 25 Hz behind PD joints that white noise mostly averages out
+before a finger moves far; session 29's grasp search found its holds with offsets held for 0.2 s at a time. Here
+the noise of env i follows eps_t = rho * eps_{t-1} + sqrt(1 - rho^2) * z_t, z_t ~ N(0, 1): every decision's
+noise is still N(0, 1), so the action is still N(mean, std) and rsl-rl's log-probabilities, entropy and KL are
+those of the same diagonal Gaussian; only consecutive decisions are correlated (over about (1 + rho) / (1 - rho)
+decisions). PPO's ratio then treats correlated draws as independent, as pink-noise exploration does (Eberhard et
+al., ICLR 2023). rho = 0 is rsl-rl's Gaussian exactly.
+
+The noise state is kept per env between calls of sample() and not reset at episode ends (the AR(1) process is
+stationary, so a new episode's first noise is still N(0, 1)). It is kept per batch shape: PPO's update also
+samples (its mini-batches, drawn and discarded), and those draws must not break the rollout's chain.
+The state dict (std_param) is the Gaussian's, so checkpoints load either way.
+"""
+from __future__ import annotations
+
+import math
+
+import torch
+from rsl_rl.modules.distribution import GaussianDistribution
+
+
+class CorrelatedGaussianDistribution(GaussianDistribution):
+    def __init__(self, output_dim: int, rho: float = 0.0, **kwargs) -> None:
+        if not 0.0 <= rho < 1.0:
+            raise ValueError(f"noise correlation rho must lie in [0, 1), got {rho}")
+        super().__init__(output_dim, **kwargs)
+        self.rho = float(rho)
+        self._eps: dict[tuple, torch.Tensor] = {}
+
+    def sample(self) -> torch.Tensor:
+        mean, std = self._distribution.mean, self._distribution.stddev
+        z = torch.randn_like(mean)
+        key = (tuple(z.shape), z.device)
+        if self.rho > 0.0 and key in self._eps:
+            z = self.rho * self._eps[key] + math.sqrt(1.0 - self.rho * self.rho) * z
+        self._eps[key] = z
+        return mean + std * z
