@@ -1,7 +1,8 @@
 """Temporally correlated exploration for PPO: rsl-rl's Gaussian with AR(1) noise across a rollout's decisions.
 
-rsl-rl draws each decision's action noise afresh. At 25 Hz behind PD joints that white noise mostly averages out
-before a finger moves far; session 29's grasp search found its holds with offsets held for 0.2 s at a time. Here
+rsl-rl draws each decision's action noise afresh. At 25 Hz behind PD joints much of that white noise may average
+out before a finger moves far (the hypothesis; session 30 found no gain at CPU scale, TRAINING.md), while session
+29's grasp search found its holds with offsets held for 0.2 s at a time. Here
 the noise of env i follows eps_t = rho * eps_{t-1} + sqrt(1 - rho^2) * z_t, z_t ~ N(0, 1): every decision's
 noise is still N(0, 1), so the action is still N(mean, std) and rsl-rl's log-probabilities, entropy and KL are
 those of the same diagonal Gaussian; only consecutive decisions are correlated (over about (1 + rho) / (1 - rho)
