@@ -16,7 +16,7 @@ def _draws(rho, steps=400, envs=64, actions=3):
     out = []
     for _ in range(steps):
         d.update(mean)
-        out.append((d.sample() - mean) / 0.5)
+        out.append(((d.sample() - mean) / 0.5).detach())
     return torch.stack(out)  # steps, envs, actions
 
 
