@@ -34,11 +34,11 @@ def test_each_draw_is_the_gaussian_and_neighbours_correlate_by_rho(rho):
 def test_a_batch_of_another_size_keeps_its_own_chain():
     d = CorrelatedGaussianDistribution(2, rho=0.99, init_std=1.0)
     d.update(torch.zeros(4, 2))
-    first = d.sample()
+    first = d.sample().detach()
     d.update(torch.zeros(3, 2))
     assert d.sample().shape == (3, 2)
     d.update(torch.zeros(4, 2))
-    assert float((d.sample() - first).abs().max()) < 0.6  # rho 0.99: the 4-env chain moved by about 0.14
+    assert float((d.sample().detach() - first).abs().max()) < 0.6  # rho 0.99: the 4-env chain moved by about 0.14
 
 
 def test_training_with_noise_correlation_correlates_the_rollout(tmp_path, monkeypatch):
