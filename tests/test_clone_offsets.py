@@ -68,3 +68,14 @@ def test_a_noiseless_replay_of_a_search_holds_what_it_held_in_every_copy(tmp_pat
         assert quiet[name]["both"] == {"entries": 1, "held": 3, "of": 3}
         assert quiet[name]["neither"] == {"entries": 1, "held": 0, "of": 3}
     assert loud["brain"]["both"]["held"] < 3  # noise as large as the actions themselves loses the hold
+
+
+def test_offsets_for_another_hand_stop_with_a_message():
+    from types import SimpleNamespace
+
+    import pytest
+
+    search = load_tool("grasp_search")
+    search.check_action_count(SimpleNamespace(num_actions=17), torch.zeros(2, 4, 17))  # fits: no error
+    with pytest.raises(SystemExit, match="17 actions, the environment 23"):
+        search.check_action_count(SimpleNamespace(num_actions=23), torch.zeros(2, 4, 17))

@@ -26,7 +26,6 @@ them what the brain lacks in general.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import tempfile
@@ -38,32 +37,6 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__)))) 
 import grasp_search  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
-
-
-def read_searches(paths: list[str]) -> dict:
-    """The searches' entries, offsets and results, joined; all must share the bank, policy and blocks."""
-    runs = [json.load(open(p)) for p in paths]
-    for key in ("bank", "policy", "blocks"):
-        values = {str(r.get(key)) for r in runs}
-        if len(values) > 1:
-            raise SystemExit(f"the searches differ in {key}: {sorted(values)}")
-    for p, r in zip(paths, runs):
-        if r.get("shared"):
-            raise SystemExit(f"{p} is a --shared search: its offsets are one for all entries, not per hand-over")
-        if "best_offsets" not in r:
-            raise SystemExit(f"{p} has no best_offsets (written by grasp_search.py from session 28 on)")
-        if r.get("sphere_radius") is not None:
-            raise SystemExit(f"{p} searched with the sphere resized (--sphere-radius); its hand-overs differ")
-        if not r.get("policy"):
-            raise SystemExit(f"{p} searched without a --policy: there is no brain to fine-tune")
-    entries = np.concatenate([np.asarray(r["entries"], dtype=int) for r in runs])
-    if len(np.unique(entries)) != len(entries):
-        raise SystemExit("an entry is in more than one search")
-    return {"bank": runs[0]["bank"], "policy": runs[0]["policy"], "blocks": int(runs[0]["blocks"]),
-            "entries": entries,
-            "offsets": torch.tensor(np.concatenate([np.asarray(r["best_offsets"], dtype=np.float32) for r in runs])),
-            "best_held": np.concatenate([np.asarray(r["best_held"], dtype=bool) for r in runs]),
-            "brain_held": np.concatenate([np.asarray(r["brain_held"], dtype=bool) for r in runs])}
 
 
 def stack(record: list) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -122,15 +95,14 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.epochs < 1 or a.lr <= 0 or a.anchor < 0:
         raise SystemExit("--epochs must be at least 1, --lr positive and --anchor not negative")
-    s = read_searches(a.searches)
+    s = grasp_search.read_searches(a.searches)
     bank = handover_bank.load(s["bank"])
     idx, n = s["entries"], len(s["entries"])
     t0 = time.time()
     with tempfile.TemporaryDirectory() as tmp:
         env = grasp_search.replay_env(bank, idx, 1, tmp, a.hand, a.device, a.seed)
         brain = load_proactive_policy(s["policy"], env.obs_dim)
-        if env.num_actions != s["offsets"].shape[2]:
-            raise SystemExit("the searches' offsets do not match the environment's action count")
+        grasp_search.check_action_count(env, s["offsets"])
         block_of = grasp_search.decision_blocks(env.max_episode_length, s["blocks"])
         record: list = []
         held, _ = grasp_search.episode(env, brain, s["offsets"][:, block_of], record)

@@ -118,6 +118,39 @@ def replay_env(bank: dict, idx: np.ndarray, times: int, folder: str, hand: str, 
     return env
 
 
+def read_searches(paths: list[str]) -> dict:
+    """The searches' entries, offsets and results, joined; all must share the bank, policy and blocks."""
+    runs = [json.load(open(p)) for p in paths]
+    for key in ("bank", "policy", "blocks"):
+        values = {str(r.get(key)) for r in runs}
+        if len(values) > 1:
+            raise SystemExit(f"the searches differ in {key}: {sorted(values)}")
+    for p, r in zip(paths, runs):
+        if r.get("shared"):
+            raise SystemExit(f"{p} is a --shared search: its offsets are one for all entries, not per hand-over")
+        if "best_offsets" not in r:
+            raise SystemExit(f"{p} has no best_offsets (written by grasp_search.py from session 28 on)")
+        if r.get("sphere_radius") is not None:
+            raise SystemExit(f"{p} searched with the sphere resized (--sphere-radius); its hand-overs differ")
+        if not r.get("policy"):
+            raise SystemExit(f"{p} searched without a --policy: there is no brain to fine-tune")
+    entries = np.concatenate([np.asarray(r["entries"], dtype=int) for r in runs])
+    if len(np.unique(entries)) != len(entries):
+        raise SystemExit("an entry is in more than one search")
+    return {"bank": runs[0]["bank"], "policy": runs[0]["policy"], "blocks": int(runs[0]["blocks"]),
+            "entries": entries,
+            "offsets": torch.tensor(np.concatenate([np.asarray(r["best_offsets"], dtype=np.float32) for r in runs])),
+            "best_held": np.concatenate([np.asarray(r["best_held"], dtype=bool) for r in runs]),
+            "brain_held": np.concatenate([np.asarray(r["brain_held"], dtype=bool) for r in runs])}
+
+
+def check_action_count(env, offsets: torch.Tensor) -> None:
+    """Stop with a message where the searches' offsets (entry, block, A) do not fit env's actions (another hand)."""
+    if env.num_actions != offsets.shape[2]:
+        raise SystemExit(f"the searches' offsets have {offsets.shape[2]} actions, the environment "
+                         f"{env.num_actions} (searched with another --hand?)")
+
+
 def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tuple[np.ndarray, np.ndarray]:
     """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)); held at the end
     and the return (rewards summed until each env's episode ended). With record, (obs, action played, live)

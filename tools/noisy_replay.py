@@ -20,7 +20,6 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # tools/
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the checkout, for train/
 
-import clone_offsets  # noqa: E402
 import grasp_search  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
@@ -55,13 +54,14 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.copies < 1 or any(s < 0 for s in a.sigma):
         raise SystemExit("--copies must be at least 1 and every --sigma not negative")
-    s = clone_offsets.read_searches(a.searches)
+    s = grasp_search.read_searches(a.searches)
     bank = handover_bank.load(s["bank"])
     idx, n, k = s["entries"], len(s["entries"]), a.copies
     gen = torch.Generator().manual_seed(a.seed)
     out = {"searches": a.searches, "copies": k, "seed": a.seed, "results": []}
     with tempfile.TemporaryDirectory() as tmp:
         env = grasp_search.replay_env(bank, idx, k, tmp, a.hand, a.device)
+        grasp_search.check_action_count(env, s["offsets"])
         brain = load_proactive_policy(s["policy"], env.obs_dim)
         block_of = grasp_search.decision_blocks(env.max_episode_length, s["blocks"])
         for sigma in a.sigma:
