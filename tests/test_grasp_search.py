@@ -98,3 +98,33 @@ def test_the_folded_bias_shifts_the_policy_output_by_the_offset(tool, tmp_path):
     torch.testing.assert_close(shift, bias.expand(8, -1), atol=1e-5, rtol=0)
     info = json.load(open(tmp_path / "biased.json"))
     assert info["ppo"]["env"]["handover_wrist"] == "path" and len(info["output_bias"]["bias"]) == 17
+
+
+def test_a_noisy_search_scores_each_candidate_over_its_copies(tool, env_and_entries, tmp_path, monkeypatch):
+    from train.curriculum import ShapeCurriculum
+    from train.run import make_env
+
+    _, bank, idx = env_and_entries
+    path = str(tmp_path / "rep4.npz")
+    tool.repeated_bank(bank, idx, 4, path)  # per entry 2 candidates x 2 copies
+    env = make_env("proactive", 8, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
+                   {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
+    env.auto_reset = False
+    played = []
+    real = tool.episode
+
+    def spy(env_, policy, delta):
+        played.append(delta.clone())
+        return real(env_, policy, delta)
+
+    monkeypatch.setattr(tool, "episode", spy)
+    quiet = tool.search(env, None, 2, 2, 1, 2, 0.5, 5, 0, log=lambda s: None, copies=2, noise=0.0)
+    assert quiet["replay_agrees"] is True  # round 1: candidates 0 and 1 and both their copies play zero offsets
+    assert set(quiet["brain_rate"]) <= {0.0, 1.0} and (quiet["brain_held"] == (quiet["brain_rate"] >= 0.5)).all()
+    assert torch.equal(played[0][0], played[0][1]) and torch.equal(played[0][0], played[0][3])
+    loud = tool.search(env, None, 2, 2, 1, 2, 0.5, 5, 0, log=lambda s: None, copies=2, noise=0.3)
+    assert loud["replay_agrees"] is None
+    d = played[-1]
+    assert not torch.equal(d[0], d[1]) and not torch.equal(d[4], d[5])  # fresh noise for each copy
+    assert d.std().item() == pytest.approx(0.3, rel=0.1)  # round 1 plays the zero offsets: the noise alone
+    assert set(loud["brain_rate"]) <= {0.0, 0.5, 1.0}

@@ -2,7 +2,8 @@
 
     python tools/grasp_search.py BANK [--shape sphere] [--count 16] [--first 0] [--candidates 64] [--iters 8]
                                  [--blocks 5] [--policy POLICY] [--signed] [--thumb-x] [--std 0.5] [--sphere-radius R]
-                                 [--shared [--write-policy OUT.pt]] [--held-weight 10] [--json OUT]
+                                 [--shared [--write-policy OUT.pt]] [--held-weight 10]
+                                 [--noise-copies 4 --noise-sigma 0.05] [--json OUT]
 
 The proactive environment replays bank entries along their recorded wrist paths (as the held-out replays of
 TRAINING.md do). For each of --count entries (of --shape, or of any shape, from the --first of them on) it keeps
@@ -23,6 +24,12 @@ whose brain has 17).
 entry, scored by the sum over the entries; with --blocks 1 its offset is one constant added to every action, which
 --write-policy OUT.pt folds into the policy's last bias (a cross-entropy fine-tune of those 17 numbers, aimed at
 the held count itself rather than PPO's reward). Check such a policy on hand-overs it was not searched on.
+
+--noise-copies K --noise-sigma S (session 31) scores each candidate on K envs, each with fresh N(0, S) noise on
+every action of every decision (as tools/noisy_replay.py plays them), by the mean of their scores: the search then
+looks for holds that survive such noise (session 29: those the noiseless search finds are near a coin flip at S =
+0.05). A candidate, the brain (held_by_start) and the best count as holding where at least half of the K held;
+the JSON's brain_held_rate and best_held_rate give the shares.
 
 What it answers: whether a hand-over the brain drops could be held at all by some finger motion, that is, whether
 the proactive brain or the hand-over (the hand, its physics, what the reactive brain delivers) limits the
@@ -182,10 +189,12 @@ def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tup
 
 
 def search(env, policy, entries: int, candidates: int, iters: int, elite: int, std: float, blocks: int, seed: int,
-           log=print, shared: bool = False, held_weight: float = 10.0) -> dict:
-    """The cross-entropy search of the module's docstring over env (entries x candidates envs, entry-major): one
-    search per entry, or with shared one offset sequence for all entries at once (candidate c plays the same offsets
-    on every entry; its score is the sum over the entries)."""
+           log=print, shared: bool = False, held_weight: float = 10.0, copies: int = 1, noise: float = 0.0) -> dict:
+    """The cross-entropy search of the module's docstring over env (entries x candidates x copies envs, entry-major,
+    then candidate-major): one search per entry, or with shared one offset sequence for all entries at once
+    (candidate c plays the same offsets on every entry; its score is the sum over the entries). Each candidate is
+    played by copies envs, each with fresh N(0, noise) on every action of every decision; its score is the mean
+    over them, and it counts as holding where at least half of them held (held_rate: the share)."""
     gen = torch.Generator().manual_seed(seed)
     steps, a = env.max_episode_length, env.num_actions
     block_of = decision_blocks(steps, blocks)
@@ -196,18 +205,26 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
     best_delta = torch.zeros(groups, blocks, a)
     best = torch.full((groups,), -float("inf"))
     best_held = np.zeros(entries, dtype=bool)  # each entry under its group's best offsets so far
+    best_rate = np.zeros(entries)
     first_held = np.full(entries, -1)
-    brain_held = replay_agrees = None
+    brain_held = brain_rate = replay_agrees = None
     for it in range(iters):
         delta = (mean[:, None] + torch.randn(groups, candidates, blocks, a, generator=gen) * spread[:, None])
         delta = delta.clamp(-2.0, 2.0)
         delta[:, 0], delta[:, 1] = best_delta, mean
-        held, ret = episode(env, policy, delta[group][:, :, block_of].reshape(entries * candidates, steps, a))
-        held = held.reshape(entries, candidates)
-        score = torch.as_tensor(held_weight * held + ret.reshape(entries, candidates), dtype=torch.float32)
+        played = delta[group][:, :, block_of].repeat_interleave(copies, 1).reshape(entries * candidates * copies,
+                                                                                   steps, a)
+        if noise > 0.0:
+            played = played + noise * torch.randn(played.shape, generator=gen)
+        held, ret = episode(env, policy, played)
+        rate = held.reshape(entries, candidates, copies).mean(2)
+        held = rate >= 0.5
+        score = torch.as_tensor(held_weight * rate + ret.reshape(entries, candidates, copies).mean(2),
+                                dtype=torch.float32)
         if it == 0:  # candidates 0 and 1 both play the start (the brain, or no offsets): a replay is deterministic
-            brain_held = held[:, 0].copy()
-            replay_agrees = bool((held[:, 0] == held[:, 1]).all() and torch.equal(score[:, 0], score[:, 1]))
+            brain_held, brain_rate = held[:, 0].copy(), rate[:, 0].copy()
+            replay_agrees = (bool((held[:, 0] == held[:, 1]).all() and torch.equal(score[:, 0], score[:, 1]))
+                             if noise == 0.0 else None)  # with noise the two play different draws
         first_held[(first_held < 0) & held.any(1)] = it
         if shared:
             score = score.sum(0, keepdim=True)
@@ -219,12 +236,13 @@ def search(env, policy, entries: int, candidates: int, iters: int, elite: int, s
         better = round_best > best
         best = torch.where(better, round_best, best)
         best_delta[better] = chosen[better, 0]
-        now = held[np.arange(entries), top[:, 0].numpy()[group]]  # under each search's best of this round
-        best_held = np.where(better.numpy()[group], now, best_held)
+        pick = (np.arange(entries), top[:, 0].numpy()[group])  # each search's best of this round
+        best_held = np.where(better.numpy()[group], held[pick], best_held)
+        best_rate = np.where(better.numpy()[group], rate[pick], best_rate)
         log(f"round {it + 1}/{iters}: holdable {int((first_held >= 0).sum())}/{entries}, "
             f"held this round {int(held.any(1).sum())}, by the best so far {int(best_held.sum())}")
     return {"brain_held": brain_held, "first_held_round": first_held, "replay_agrees": replay_agrees,
-            "best_delta": best_delta, "best_held": best_held}
+            "best_delta": best_delta, "best_held": best_held, "brain_rate": brain_rate, "best_rate": best_rate}
 
 
 def fold_output_bias(policy_path: str, bias, out_path: str, note: dict) -> None:
@@ -266,6 +284,9 @@ def main(argv=None) -> int:
     p.add_argument("--device", default="cpu")
     p.add_argument("--sphere-radius", type=float, default=None)
     p.add_argument("--held-weight", type=float, default=10.0, help="the score's weight of held at the end")
+    p.add_argument("--noise-copies", type=int, default=1,
+                   help="envs per candidate, each with fresh action noise (--noise-sigma); scored by their mean")
+    p.add_argument("--noise-sigma", type=float, default=0.0, help="std of the noise on every action and decision")
     p.add_argument("--shared", action="store_true", help="one offset sequence for all the entries (module docstring)")
     p.add_argument("--write-policy", default=None, metavar="OUT.pt",
                    help="with --shared, --blocks 1 and --policy: the policy with the best offset in its output bias")
@@ -281,6 +302,10 @@ def main(argv=None) -> int:
         raise SystemExit("--thumb-x searches without a --policy (the shipped brains have 17 actions)")
     if a.blocks < 1:
         raise SystemExit("--blocks must be at least 1")
+    if a.noise_copies < 1 or a.noise_sigma < 0.0:
+        raise SystemExit("--noise-copies must be at least 1 and --noise-sigma not negative")
+    if a.noise_copies > 1 and a.noise_sigma == 0.0:
+        raise SystemExit("--noise-copies above 1 needs a --noise-sigma above 0 (the copies would play alike)")
     if a.write_policy and not (a.shared and a.blocks == 1 and a.policy):
         raise SystemExit("--write-policy needs --shared, --blocks 1 and a --policy (one offset for every decision)")
     for name in a.shape.split(",") if a.shape else ():
@@ -295,17 +320,18 @@ def main(argv=None) -> int:
         extra = {"signed_actions": True} if a.signed else {}
         if a.thumb_x:
             extra["thumb_x_action"] = True
-        env = replay_env(bank, idx, a.candidates, tmp, a.hand, a.device, a.seed, extra)
+        per_entry = a.candidates * a.noise_copies
+        env = replay_env(bank, idx, per_entry, tmp, a.hand, a.device, a.seed, extra)
         policy = load_proactive_policy(a.policy, env.obs_dim) if a.policy else None
         if policy is not None and env.num_actions != num_actions(policy.env_overrides):
             raise SystemExit("the policy's action count does not match the environment's")
         env.reset()
         order = env.bank_entry.cpu().numpy()  # which repeated row each env replays: must be entry-major
-        if not (order // a.candidates == np.arange(env.num_envs) // a.candidates).all():
+        if not (order // per_entry == np.arange(env.num_envs) // per_entry).all():
             raise SystemExit("the environment does not replay the entries in the order written")
         res = search(env, policy, len(idx), a.candidates, a.iters, a.elite, a.std, a.blocks, a.seed,
                      log=lambda s: print(s, file=sys.stderr, flush=True), shared=a.shared,
-                     held_weight=a.held_weight)
+                     held_weight=a.held_weight, copies=a.noise_copies, noise=a.noise_sigma)
     shapes = bank["shape"][idx]
     held_by_bank = bank["held"][idx].astype(bool)
     holdable = res["first_held_round"] >= 0
@@ -317,7 +343,9 @@ def main(argv=None) -> int:
            "held_by_start": int(res["brain_held"].sum()), "holdable": int(holdable.sum()), "count": len(idx),
            "per_shape": {}, "first_held_round": res["first_held_round"].tolist(),
            "brain_held": res["brain_held"].astype(int).tolist(), "shared": a.shared,
-           "best_held": res["best_held"].astype(int).tolist(),
+           "best_held": res["best_held"].astype(int).tolist(), "noise_copies": a.noise_copies,
+           "noise_sigma": a.noise_sigma, "brain_held_rate": np.round(res["brain_rate"], 4).tolist(),
+           "best_held_rate": np.round(res["best_rate"], 4).tolist(),
            "best_offsets": np.round(res["best_delta"].numpy(), 5).tolist()}
     for k, name in enumerate(SHAPES):
         sel = shapes == k
