@@ -47,6 +47,13 @@ def test_a_search_replayed_one_env_each_holds_what_it_held(tmp_path):
     assert r["demonstrations"] == r["held_replayed"] and r["decisions"] > 0
     from train.run import load_proactive_policy
 
+    dart, dart_report = tmp_path / "dart.pt", tmp_path / "dart.json"  # 2 replays a hand-over, the second noisy
+    assert tool.main([str(found), "--out", str(dart), "--epochs", "2", "--hand", "skeleton", "--noise-copies", "2",
+                      "--noise-sigma", "0.05", "--json", str(dart_report)]) == 0
+    d = json.loads(dart_report.read_text())
+    assert d["replay_mismatch"] == [] and d["held_replayed"] == r["held_replayed"]  # the first copies: noiseless
+    assert d["demonstrations"] <= d["demonstration_episodes"] <= 2 * d["demonstrations"]
+    assert d["decisions"] > r["decisions"] or r["decisions"] == 0
     act = load_proactive_policy(str(out), 305)
     assert act(torch.zeros(3, 305)).shape == (3, 17)
     assert json.loads((tmp_path / "cloned.json").read_text())["cloned"]["entries"] == s["entries"]

@@ -128,3 +128,15 @@ def test_a_noisy_search_scores_each_candidate_over_its_copies(tool, env_and_entr
     assert not torch.equal(d[0], d[1]) and not torch.equal(d[4], d[5])  # fresh noise for each copy
     assert d.std().item() == pytest.approx(0.3, rel=0.1)  # round 1 plays the zero offsets: the noise alone
     assert set(loud["brain_rate"]) <= {0.0, 0.5, 1.0}
+
+
+def test_an_episode_records_the_action_meant_and_plays_the_noise_on_top(tool, env_and_entries):
+    env, _, _ = env_and_entries
+    steps, a = env.max_episode_length, env.num_actions
+    noise = torch.zeros(4, steps, a)
+    noise[1] = 1.0  # env 1: every action at its clamp, as delta = 1 does
+    record: list = []
+    tool.episode(env, None, torch.zeros(4, steps, a), record, noise)
+    assert all(float(act.abs().max()) == 0.0 for _, act, _ in record)  # recorded: the zero offsets meant
+    q = env.sim.state.q.numpy()
+    assert np.abs(q[1] - q[0]).max() > 0.3  # played: the noise closed env 1's hand (the same entry as env 0)

@@ -2,7 +2,7 @@
 tools/grasp_search.py found.
 
     python tools/clone_offsets.py GRASP.json [GRASP.json ...] --out OUT.pt [--epochs 200] [--lr 1e-4]
-                                  [--anchor 1.0] [--device cpu] [--json REPORT]
+                                  [--anchor 1.0] [--noise-copies 8 --noise-sigma 0.05] [--device cpu] [--json REPORT]
 
 Each GRASP.json is a per-entry search (not --shared) around a --policy, with its best offsets (sessions 28 on).
 Every searched hand-over is replayed once, one env each, along its recorded wrist path, with the search's best
@@ -18,6 +18,13 @@ does not (or the other way round) is reported (`replay_mismatch`) and is no demo
 policy's matrix products round differently at another batch size, and a contact-rich episode amplifies that.
 Last, the clone alone replays the same hand-overs (`held_by_clone`): what it learnt of the demonstrations
 themselves.
+
+--noise-copies K --noise-sigma S (session 31; DART, Laskey et al. 2017): each hand-over is replayed K times, the
+first as above and the others with fresh N(0, S) noise added to every played action; the recorded action is the
+one meant (the brain's plus the offset, without the noise). Every copy that held, of a hand-over whose noiseless
+replay held, is a demonstration: the network then also sees states off the demonstrated course, each with the
+action that the closed loop took there. All copies of the other hand-overs are anchors. The check against the
+search and `held_by_clone` read the noiseless first copies.
 
 Check the result on hand-overs it was not fitted on (the held-out replay of TRAINING.md): the demonstrations are
 closed-loop episodes of offsets that hold one hand-over each, and the question is whether a network learns from
@@ -91,43 +98,60 @@ def main(argv=None) -> int:
     p.add_argument("--hand", default="soft")
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--noise-copies", type=int, default=1,
+                   help="replays per hand-over: the first without noise, the others with --noise-sigma (DART)")
+    p.add_argument("--noise-sigma", type=float, default=0.0)
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     if a.epochs < 1 or a.lr <= 0 or a.anchor < 0:
         raise SystemExit("--epochs must be at least 1, --lr positive and --anchor not negative")
+    if a.noise_copies < 1 or a.noise_sigma < 0.0 or (a.noise_copies > 1) != (a.noise_sigma > 0.0):
+        raise SystemExit("--noise-copies above 1 and --noise-sigma above 0 go together")
     s = grasp_search.read_searches(a.searches)
     bank = handover_bank.load(s["bank"])
-    idx, n = s["entries"], len(s["entries"])
+    idx, n, k = s["entries"], len(s["entries"]), a.noise_copies
     t0 = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        env = grasp_search.replay_env(bank, idx, 1, tmp, a.hand, a.device, a.seed)
+        env = grasp_search.replay_env(bank, idx, k, tmp, a.hand, a.device, a.seed)
         brain = load_proactive_policy(s["policy"], env.obs_dim)
         grasp_search.check_action_count(env, s["offsets"])
         block_of = grasp_search.decision_blocks(env.max_episode_length, s["blocks"])
         record: list = []
-        held, _ = grasp_search.episode(env, brain, s["offsets"][:, block_of], record)
+        delta = s["offsets"][:, block_of].repeat_interleave(k, 0)
+        gen = torch.Generator().manual_seed(a.seed)
+        noise = a.noise_sigma * torch.randn(delta.shape, generator=gen)
+        noise.view(n, k, *delta.shape[1:])[:, 0] = 0.0  # each hand-over's first copy: the offsets alone
+        copies, _ = grasp_search.episode(env, brain, delta, record, noise if k > 1 else None)
         obs, act, live = stack(record)
-        held = held.astype(bool)
+        copies = copies.astype(bool).reshape(n, k)
+        held = copies[:, 0]
         mismatch = np.flatnonzero(held != s["best_held"])
         demo = held & s["best_held"]
+        # the demonstrations: every copy of those that held (the noisy ones show how to come back on course)
+        demo_rows = torch.as_tensor((copies & demo[:, None]).reshape(-1))
+        anchor_rows = torch.as_tensor(np.repeat(~demo, k))
         own = brain(obs.reshape(-1, obs.shape[-1])).reshape(act.shape)
-        target = torch.where(torch.as_tensor(demo)[:, None, None], act, own).clamp(-1.0, 1.0)
-        weight = torch.where(torch.as_tensor(demo)[:, None], 1.0, a.anchor) * live
+        target = torch.where(demo_rows[:, None, None], act, own).clamp(-1.0, 1.0)
+        weight = (demo_rows.float() + a.anchor * anchor_rows.float())[:, None] * live
         keep = weight.reshape(-1) > 0
         print(f"{n} hand-overs replayed: {int(held.sum())} held with the offsets (the search: "
               f"{int(s['best_held'].sum())}, the brain alone: {int(s['brain_held'].sum())}), {int(demo.sum())} "
-              f"demonstrations, {len(mismatch)} replays unlike the search", file=sys.stderr, flush=True)
+              f"demonstrations ({int(demo_rows.sum())} episodes), {len(mismatch)} replays unlike the search",
+              file=sys.stderr, flush=True)
         policy = torch.jit.load(s["policy"], map_location="cpu")  # in eval mode: the normalizer stays as trained
         losses = fit(policy, obs.reshape(-1, obs.shape[-1])[keep], target.reshape(-1, act.shape[-1])[keep],
                      weight.reshape(-1)[keep], a.epochs, a.lr, seed=a.seed,
                      log=lambda m: print(m, file=sys.stderr, flush=True))
         torch.jit.save(policy, a.out)
         clone = load_proactive_policy(a.out, env.obs_dim)  # the clone alone on the hand-overs it was fitted on
-        held_by_clone, _ = grasp_search.episode(env, clone, torch.zeros(n, 1, env.num_actions))
+        held_by_clone, _ = grasp_search.episode(env, clone, torch.zeros(n * k, 1, env.num_actions))
+        held_by_clone = held_by_clone.astype(bool).reshape(n, k)[:, 0]
         print(f"the clone alone holds {int(held_by_clone.sum())} of them (of the demonstrations: "
               f"{int(held_by_clone[demo].sum())} of {int(demo.sum())})", file=sys.stderr, flush=True)
     note = {"by": "tools/clone_offsets.py", "searches": a.searches, "bank": s["bank"], "entries": idx.tolist(),
-            "demonstrations": int(demo.sum()), "anchor": a.anchor, "epochs": a.epochs, "lr": a.lr, "seed": a.seed}
+            "demonstrations": int(demo.sum()), "demonstration_episodes": int(demo_rows.sum()),
+            "noise_copies": k, "noise_sigma": a.noise_sigma, "anchor": a.anchor, "epochs": a.epochs, "lr": a.lr,
+            "seed": a.seed}
     grasp_search.write_policy_json(s["policy"], a.out, "cloned", note)
     out = {**note, "held_replayed": int(held.sum()), "held_by_search": int(s["best_held"].sum()),
            "held_by_clone": int(held_by_clone.sum()), "held_by_clone_of_demonstrations": int(held_by_clone[demo].sum()),

@@ -158,10 +158,12 @@ def check_action_count(env, offsets: torch.Tensor) -> None:
                          f"{env.num_actions} (searched with another --hand?)")
 
 
-def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)); held at the end
-    and the return (rewards summed until each env's episode ended). With record, (obs, action played, live)
-    of every decision is appended to it (on the CPU; live: the env's episode had not ended before it)."""
+def episode(env, policy, delta: torch.Tensor, record: list | None = None,
+            noise: torch.Tensor | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """One episode in every env with actions policy(obs) + delta[:, t] (delta (env, T, A)), plus noise[:, t] where
+    given (its shape); held at the end and the return (rewards summed until each env's episode ended). With record,
+    (obs, action meant, live) of every decision is appended to it (on the CPU; the action without the noise; live:
+    the env's episode had not ended before it)."""
     n = env.num_envs
     obs = env.reset()["policy"]
     ended = torch.zeros(n, dtype=torch.bool)
@@ -177,6 +179,8 @@ def episode(env, policy, delta: torch.Tensor, record: list | None = None) -> tup
         live = ~ended
         if record is not None:
             record.append((obs.cpu().clone(), action.cpu().clone(), live.clone()))
+        if noise is not None:
+            action = action + noise[:, min(t, noise.shape[1] - 1)].to(env.device)
         with torch.inference_mode():
             out, reward, _, _ = env.step(action)
         obs = out["policy"]
