@@ -54,6 +54,11 @@ def test_a_search_replayed_one_env_each_holds_what_it_held(tmp_path):
     assert d["replay_mismatch"] == [] and d["held_replayed"] == r["held_replayed"]  # the first copies: noiseless
     assert d["demonstrations"] <= d["demonstration_episodes"] <= 2 * d["demonstrations"]
     assert d["decisions"] > r["decisions"] or r["decisions"] == 0
+    broad, broad_report = tmp_path / "broad.pt", tmp_path / "broad.json"  # 3 more hand-overs, the brain's own actions
+    assert tool.main([str(found), "--out", str(broad), "--epochs", "1", "--hand", "skeleton", "--anchor-entries",
+                      "3", "--json", str(broad_report)]) == 0
+    b = json.loads(broad_report.read_text())
+    assert b["decisions"] == r["decisions"] and b["rows_fitted"] > b["decisions"]  # the 3 added their decisions
     act = load_proactive_policy(str(out), 305)
     assert act(torch.zeros(3, 305)).shape == (3, 17)
     assert json.loads((tmp_path / "cloned.json").read_text())["cloned"]["entries"] == s["entries"]

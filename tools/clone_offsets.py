@@ -2,7 +2,8 @@
 tools/grasp_search.py found.
 
     python tools/clone_offsets.py GRASP.json [GRASP.json ...] --out OUT.pt [--epochs 200] [--lr 1e-4]
-                                  [--anchor 1.0] [--noise-copies 8 --noise-sigma 0.05] [--device cpu] [--json REPORT]
+                                  [--anchor 1.0] [--anchor-entries 256] [--noise-copies 8 --noise-sigma 0.05]
+                                  [--device cpu] [--json REPORT]
 
 Each GRASP.json is a per-entry search (not --shared) around a --policy, with its best offsets (sessions 28 on).
 Every searched hand-over is replayed once, one env each, along its recorded wrist path, with the search's best
@@ -25,6 +26,10 @@ one meant (the brain's plus the offset, without the noise). Every copy that held
 replay held, is a demonstration: the network then also sees states off the demonstrated course, each with the
 action that the closed loop took there. All copies of the other hand-overs are anchors. The check against the
 search and `held_by_clone` read the noiseless first copies.
+
+--anchor-entries N (session 31) adds the brain replaying N more of the bank's hand-overs (the first N not
+searched), its own actions the targets at weight --anchor: the fit is then held to the brain over states the
+searched hand-overs do not reach (a fit to 24 hand-overs alone lost a third of the held-out holds, session 31).
 
 Check the result on hand-overs it was not fitted on (the held-out replay of TRAINING.md): the demonstrations are
 closed-loop episodes of offsets that hold one hand-over each, and the question is whether a network learns from
@@ -84,6 +89,24 @@ def fit(policy, obs: torch.Tensor, target: torch.Tensor, weight: torch.Tensor, e
     return losses
 
 
+def broad_anchor(bank: dict, searched: np.ndarray, count: int, brain, anchor: float, folder: str, a):
+    """(obs, the brain's own action, weight anchor) at every live decision of the brain replaying the first count
+    of the bank's hand-overs that were not searched: a hold on the fit's other rows, over states the demonstrations
+    do not reach."""
+    others = np.setdiff1d(np.arange(len(bank["shape"])), searched)[:count]
+    if len(others) < count:
+        raise SystemExit(f"--anchor-entries {count}: the bank has only {len(others)} hand-overs besides the searched")
+    os.makedirs(folder, exist_ok=True)
+    env = grasp_search.replay_env(bank, others, 1, folder, a.hand, a.device, a.seed)
+    record: list = []
+    grasp_search.episode(env, brain, torch.zeros(len(others), 1, env.num_actions), record)
+    obs, act, live = stack(record)
+    keep = live.reshape(-1)
+    print(f"anchored on {len(others)} more hand-overs ({int(keep.sum())} decisions)", file=sys.stderr, flush=True)
+    return (obs.reshape(-1, obs.shape[-1])[keep], act.reshape(-1, act.shape[-1])[keep].clamp(-1.0, 1.0),
+            torch.full((int(keep.sum()),), anchor))
+
+
 def main(argv=None) -> int:
     from warp_hand.train.run import load_proactive_policy
 
@@ -98,6 +121,8 @@ def main(argv=None) -> int:
     p.add_argument("--hand", default="soft")
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--anchor-entries", type=int, default=0, metavar="N",
+                   help="also anchor the brain's own actions on N more of the bank's hand-overs (not searched ones)")
     p.add_argument("--noise-copies", type=int, default=1,
                    help="replays per hand-over: the first without noise, the others with --noise-sigma (DART)")
     p.add_argument("--noise-sigma", type=float, default=0.0)
@@ -105,6 +130,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.epochs < 1 or a.lr <= 0 or a.anchor < 0:
         raise SystemExit("--epochs must be at least 1, --lr positive and --anchor not negative")
+    if a.anchor_entries < 0:
+        raise SystemExit("--anchor-entries must not be negative")
     if a.noise_copies < 1 or a.noise_sigma < 0.0 or (a.noise_copies > 1) != (a.noise_sigma > 0.0):
         raise SystemExit("--noise-copies above 1 and --noise-sigma above 0 go together")
     s = grasp_search.read_searches(a.searches)
@@ -138,10 +165,12 @@ def main(argv=None) -> int:
               f"{int(s['best_held'].sum())}, the brain alone: {int(s['brain_held'].sum())}), {int(demo.sum())} "
               f"demonstrations ({int(demo_rows.sum())} episodes), {len(mismatch)} replays unlike the search",
               file=sys.stderr, flush=True)
+        rows = (obs.reshape(-1, obs.shape[-1])[keep], target.reshape(-1, act.shape[-1])[keep], weight.reshape(-1)[keep])
+        if a.anchor_entries:
+            rows = [torch.cat(pair) for pair in zip(rows, broad_anchor(bank, idx, a.anchor_entries, brain, a.anchor,
+                                                                        os.path.join(tmp, "anchor"), a))]
         policy = torch.jit.load(s["policy"], map_location="cpu")  # in eval mode: the normalizer stays as trained
-        losses = fit(policy, obs.reshape(-1, obs.shape[-1])[keep], target.reshape(-1, act.shape[-1])[keep],
-                     weight.reshape(-1)[keep], a.epochs, a.lr, seed=a.seed,
-                     log=lambda m: print(m, file=sys.stderr, flush=True))
+        losses = fit(policy, *rows, a.epochs, a.lr, seed=a.seed, log=lambda m: print(m, file=sys.stderr, flush=True))
         torch.jit.save(policy, a.out)
         clone = load_proactive_policy(a.out, env.obs_dim)  # the clone alone on the hand-overs it was fitted on
         held_by_clone, _ = grasp_search.episode(env, clone, torch.zeros(n * k, 1, env.num_actions))
@@ -150,13 +179,13 @@ def main(argv=None) -> int:
               f"{int(held_by_clone[demo].sum())} of {int(demo.sum())})", file=sys.stderr, flush=True)
     note = {"by": "tools/clone_offsets.py", "searches": a.searches, "bank": s["bank"], "entries": idx.tolist(),
             "demonstrations": int(demo.sum()), "demonstration_episodes": int(demo_rows.sum()),
-            "noise_copies": k, "noise_sigma": a.noise_sigma, "anchor": a.anchor, "epochs": a.epochs, "lr": a.lr,
-            "seed": a.seed}
+            "noise_copies": k, "noise_sigma": a.noise_sigma, "anchor": a.anchor, "anchor_entries": a.anchor_entries,
+            "epochs": a.epochs, "lr": a.lr, "seed": a.seed}
     grasp_search.write_policy_json(s["policy"], a.out, "cloned", note)
     out = {**note, "held_replayed": int(held.sum()), "held_by_search": int(s["best_held"].sum()),
            "held_by_clone": int(held_by_clone.sum()), "held_by_clone_of_demonstrations": int(held_by_clone[demo].sum()),
            "brain_held": int(s["brain_held"].sum()), "replay_mismatch": idx[mismatch].tolist(),
-           "decisions": int(keep.sum()), "loss_first": losses[0], "loss_last": losses[-1],
+           "decisions": int(keep.sum()), "rows_fitted": len(rows[0]), "loss_first": losses[0], "loss_last": losses[-1],
            "wall_s": round(time.time() - t0, 1)}
     grasp_search.report(out, a.json)
     return 0
