@@ -89,7 +89,8 @@ def fit(policy, obs: torch.Tensor, target: torch.Tensor, weight: torch.Tensor, e
     return losses
 
 
-def broad_anchor(bank: dict, searched: np.ndarray, count: int, brain, anchor: float, folder: str, a):
+def broad_anchor(bank: dict, searched: np.ndarray, count: int, brain, anchor: float, folder: str, hand: str,
+                 device: str, seed: int):
     """(obs, the brain's own action, weight anchor) at every live decision of the brain replaying the first count
     of the bank's hand-overs that were not searched: a hold on the fit's other rows, over states the demonstrations
     do not reach."""
@@ -97,7 +98,7 @@ def broad_anchor(bank: dict, searched: np.ndarray, count: int, brain, anchor: fl
     if len(others) < count:
         raise SystemExit(f"--anchor-entries {count}: the bank has only {len(others)} hand-overs besides the searched")
     os.makedirs(folder, exist_ok=True)
-    env = grasp_search.replay_env(bank, others, 1, folder, a.hand, a.device, a.seed)
+    env = grasp_search.replay_env(bank, others, 1, folder, hand, device, seed)
     record: list = []
     grasp_search.episode(env, brain, torch.zeros(len(others), 1, env.num_actions), record)
     obs, act, live = stack(record)
@@ -167,8 +168,9 @@ def main(argv=None) -> int:
               file=sys.stderr, flush=True)
         rows = (obs.reshape(-1, obs.shape[-1])[keep], target.reshape(-1, act.shape[-1])[keep], weight.reshape(-1)[keep])
         if a.anchor_entries:
-            rows = [torch.cat(pair) for pair in zip(rows, broad_anchor(bank, idx, a.anchor_entries, brain, a.anchor,
-                                                                        os.path.join(tmp, "anchor"), a))]
+            more = broad_anchor(bank, idx, a.anchor_entries, brain, a.anchor, os.path.join(tmp, "anchor"), a.hand,
+                                a.device, a.seed)
+            rows = [torch.cat(pair) for pair in zip(rows, more)]
         policy = torch.jit.load(s["policy"], map_location="cpu")  # in eval mode: the normalizer stays as trained
         losses = fit(policy, *rows, a.epochs, a.lr, seed=a.seed, log=lambda m: print(m, file=sys.stderr, flush=True))
         torch.jit.save(policy, a.out)
