@@ -60,15 +60,15 @@ def test_the_search_reports_per_entry(tool, env_and_entries):
     assert ((res["first_held_round"] == 0) == res["brain_held"].astype(bool)).all()
 
 
-def test_a_shared_search_plays_one_offset_sequence_on_every_entry(tool, env_and_entries, tmp_path, monkeypatch):
+def spied_env(tool, bank, idx, times, path, monkeypatch) -> tuple:
+    """A skeleton replay env of idx, each entry `times` envs in a row, and the list into which tool.episode's
+    offsets are copied from now on."""
     from train.curriculum import ShapeCurriculum
     from train.run import make_env
 
-    _, bank, idx = env_and_entries
-    path = str(tmp_path / "rep3.npz")
-    tool.repeated_bank(bank, idx, 3, path)  # three candidates: round 1's third plays random offsets
-    env = make_env("proactive", 6, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
-                   {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
+    tool.repeated_bank(bank, idx, times, path)
+    env = make_env("proactive", len(idx) * times, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3),
+                   {}, {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
     env.auto_reset = False
     played = []
     real = tool.episode
@@ -78,6 +78,13 @@ def test_a_shared_search_plays_one_offset_sequence_on_every_entry(tool, env_and_
         return real(env_, policy, delta)
 
     monkeypatch.setattr(tool, "episode", spy)
+    return env, played
+
+
+def test_a_shared_search_plays_one_offset_sequence_on_every_entry(tool, env_and_entries, tmp_path, monkeypatch):
+    _, bank, idx = env_and_entries
+    # three candidates: round 1's third plays random offsets
+    env, played = spied_env(tool, bank, idx, 3, str(tmp_path / "rep3.npz"), monkeypatch)
     res = tool.search(env, None, 2, 3, 1, 2, 0.5, 5, 0, log=lambda s: None, shared=True)
     assert res["best_delta"].shape == (1, 5, env.num_actions) and res["best_held"].shape == (2,)
     d = played[0].reshape(2, 3, *played[0].shape[1:])  # (entry, candidate, decision, action)
@@ -101,23 +108,8 @@ def test_the_folded_bias_shifts_the_policy_output_by_the_offset(tool, tmp_path):
 
 
 def test_a_noisy_search_scores_each_candidate_over_its_copies(tool, env_and_entries, tmp_path, monkeypatch):
-    from train.curriculum import ShapeCurriculum
-    from train.run import make_env
-
     _, bank, idx = env_and_entries
-    path = str(tmp_path / "rep4.npz")
-    tool.repeated_bank(bank, idx, 4, path)  # per entry 2 candidates x 2 copies
-    env = make_env("proactive", 8, "cpu", 0, "skeleton", ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
-                   {"handover_bank": path, "handover_bank_order": "in_order", "handover_wrist": "path"})
-    env.auto_reset = False
-    played = []
-    real = tool.episode
-
-    def spy(env_, policy, delta):
-        played.append(delta.clone())
-        return real(env_, policy, delta)
-
-    monkeypatch.setattr(tool, "episode", spy)
+    env, played = spied_env(tool, bank, idx, 4, str(tmp_path / "rep4.npz"), monkeypatch)  # 2 candidates x 2 copies
     quiet = tool.search(env, None, 2, 2, 1, 2, 0.5, 5, 0, log=lambda s: None, copies=2, noise=0.0)
     assert quiet["replay_agrees"] is True  # round 1: candidates 0 and 1 and both their copies play zero offsets
     assert set(quiet["brain_rate"]) <= {0.0, 1.0} and (quiet["brain_held"] == (quiet["brain_rate"] >= 0.5)).all()
