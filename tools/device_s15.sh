@@ -23,7 +23,8 @@
 #   grasp    session 27: tools/grasp_search.py on $GRASP_COUNT (default 128) hand-overs of each shape of the shipped
 #            reactive brain's bank (pipeline_rs5_s22.npz), 64 candidates, 10 rounds, around the shipped soft brain:
 #            which of them any finger motion holds (GRASP_SHAPES, GRASP_CANDIDATES: session 29, whose best offsets
-#            tools/clone_offsets.py clones)
+#            tools/clone_offsets.py clones; GRASP_EXTRA: more flags, e.g. session 31's
+#            "--noise-copies 4 --noise-sigma 0.05", which needs 4x the envs: fewer GRASP_COUNT or GRASP_CANDIDATES)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -98,7 +99,8 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     for shape in ${GRASP_SHAPES:-sphere cube capsule prism}; do
       timeout 150 python tools/grasp_search.py assets/handover/pipeline_rs5_s22.npz --shape $shape \
         --count "${GRASP_COUNT:-128}" --candidates "${GRASP_CANDIDATES:-64}" --elite 8 --iters 10 \
-        --policy assets/policies/proactive_soft.pt --device cuda --json "$OUT/grasp_$shape.json" > "$OUT/grasp_$shape.txt" 2>&1
+        --policy assets/policies/proactive_soft.pt --device cuda ${GRASP_EXTRA:-} --json "$OUT/grasp_$shape.json" \
+        > "$OUT/grasp_$shape.txt" 2>&1
       grep '^round' "$OUT/grasp_$shape.txt" | tail -n 1; pack
     done ;;
   train)  # ARMS="name:config:init ...", side by side on the card; --resume where the warm machine has the run
