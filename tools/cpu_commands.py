@@ -73,8 +73,10 @@ def main(argv=None) -> int:
     model.set_object_shapes(np.zeros(a.envs, int))
     sim = HandSim(model, substeps=2)
     sim.step()  # records the commands
-    keys = [k for k in sim._commands if isinstance(k, tuple) and len(k) == 3]
-    key = max(keys)  # soft: (pending, not integrating, parity 0), the substeps inside a policy step; skeleton: the one
+    soft = model.num_points > 0
+    # HandSim._replay_step's key (pending, integrate, parity) of a substep inside a policy step: with a soft layer
+    # the previous substep's integration pending and its own left for the next
+    key = (soft, not soft, 0)
     rows = [{"command": name_of(c), "us": round(per_call_us(c, a.repeats), 2)} for c in sim._commands[key]]
     n = max(model.num_points, 1)
     src = wp.zeros((a.envs, n), dtype=wp.vec3, device=device)
