@@ -43,6 +43,10 @@ def integrate_point(x: wp.vec3, vpred: wp.vec3, force: wp.vec3, h: float, m_eff:
 
 @wp.kernel
 def soft_predict(
+    # sizes
+    num_points: int,
+    num_bones: int,
+    num_words: int,
     # model
     point_bone0: wp.array(dtype=int),
     point_bone1: wp.array(dtype=int),
@@ -57,64 +61,69 @@ def soft_predict(
     h: float,
     obj_shape: wp.array(dtype=int),
     obj_size: wp.array(dtype=wp.vec3),
-    # state in
-    body_pos_in: wp.array2d(dtype=wp.vec3),
-    body_rot_in: wp.array2d(dtype=wp.quat),
-    body_com_in: wp.array2d(dtype=wp.vec3),
-    body_vel_in: wp.array2d(dtype=wp.vec3),
-    body_omega_in: wp.array2d(dtype=wp.vec3),
-    soft_pos_in: wp.array2d(dtype=wp.vec3),
-    soft_vel_in: wp.array2d(dtype=wp.vec3),
+    # state in, flat: (env, bone) at env * num_bones + bone, (env, point) at env * num_points + point
+    body_pos_in: wp.array(dtype=wp.vec3),
+    body_rot_in: wp.array(dtype=wp.quat),
+    body_com_in: wp.array(dtype=wp.vec3),
+    body_vel_in: wp.array(dtype=wp.vec3),
+    body_omega_in: wp.array(dtype=wp.vec3),
+    soft_pos_in: wp.array(dtype=wp.vec3),
+    soft_vel_in: wp.array(dtype=wp.vec3),
     pending: int,
-    soft_prev_pos_in: wp.array2d(dtype=wp.vec3),
+    soft_prev_pos_in: wp.array(dtype=wp.vec3),
     obj_pos_in: wp.array(dtype=wp.vec3),
     obj_rot_in: wp.array(dtype=wp.quat),
-    # out
-    soft_pos_out: wp.array2d(dtype=wp.vec3),
-    soft_vel_out: wp.array2d(dtype=wp.vec3),
-    soft_rest_out: wp.array2d(dtype=wp.vec3),
-    soft_vpred_out: wp.array2d(dtype=wp.vec3),
-    soft_normal_out: wp.array2d(dtype=wp.vec3),
-    soft_pen_out: wp.array2d(dtype=float),
-    soft_force_out: wp.array2d(dtype=wp.vec3),
+    # out, flat as above; soft_bits (env, word) at env * num_words + word
+    soft_pos_out: wp.array(dtype=wp.vec3),
+    soft_vel_out: wp.array(dtype=wp.vec3),
+    soft_rest_out: wp.array(dtype=wp.vec3),
+    soft_vpred_out: wp.array(dtype=wp.vec3),
+    soft_normal_out: wp.array(dtype=wp.vec3),
+    soft_pen_out: wp.array(dtype=float),
+    soft_force_out: wp.array(dtype=wp.vec3),
     soft_count_out: wp.array(dtype=int),
-    soft_bits_out: wp.array2d(dtype=wp.uint32),
+    soft_bits_out: wp.array(dtype=wp.uint32),
 ):
-    e, i = wp.tid()
-    b0 = point_bone0[i]
-    b1 = point_bone1[i]
+    """One thread per (env, point) of a 1-d launch over num_envs * num_points, on flat views of the per-env
+    arrays (HandSim.flat): on the CPU a 2-d array access costs several ns more than a 1-d one, and this kernel
+    made of them was 35-38% faster flat (BENCHMARKS.md, session 32); the arithmetic is the same, bit for bit."""
+    t = wp.tid()
+    e = t / num_points
+    i = t - e * num_points
+    b0 = e * num_bones + point_bone0[i]
     w1 = point_weight1[i]
-    x0 = bone_point(b0, point_local0[i], e, body_pos_in, body_rot_in)
+    x0 = body_pos_in[b0] + wp.quat_rotate(body_rot_in[b0], point_local0[i])
     xr = x0
-    vr = body_vel_in[e, b0] + wp.cross(body_omega_in[e, b0], x0 - body_com_in[e, b0])
+    vr = body_vel_in[b0] + wp.cross(body_omega_in[b0], x0 - body_com_in[b0])
     if w1 != 0.0:  # on two bones (489 of the 1,424 points; the others skip the second bone)
-        x1 = bone_point(b1, point_local1[i], e, body_pos_in, body_rot_in)
-        v1 = body_vel_in[e, b1] + wp.cross(body_omega_in[e, b1], x1 - body_com_in[e, b1])
+        b1 = e * num_bones + point_bone1[i]
+        x1 = body_pos_in[b1] + wp.quat_rotate(body_rot_in[b1], point_local1[i])
+        v1 = body_vel_in[b1] + wp.cross(body_omega_in[b1], x1 - body_com_in[b1])
         xr = x0 * (1.0 - w1) + x1 * w1
         vr = vr * (1.0 - w1) + v1 * w1
     m_eff = point_mass + h * kd + h * h * kp
-    x = soft_pos_in[e, i]
-    v = soft_vel_in[e, i]
+    x = soft_pos_in[t]
+    v = soft_vel_in[t]
     if pending != 0:  # the previous substep's soft_integrate, folded in here
-        x, v = integrate_point(soft_prev_pos_in[e, i], soft_vpred_out[e, i], soft_force_out[e, i], h, m_eff)
-        soft_pos_out[e, i] = x
-        soft_vel_out[e, i] = v
-    soft_rest_out[e, i] = xr
-    soft_vpred_out[e, i] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
-    soft_force_out[e, i] = wp.vec3()
+        x, v = integrate_point(soft_prev_pos_in[t], soft_vpred_out[t], soft_force_out[t], h, m_eff)
+        soft_pos_out[t] = x
+        soft_vel_out[t] = v
+    soft_rest_out[t] = xr
+    soft_vpred_out[t] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
+    soft_force_out[t] = wp.vec3()
     rel = x - obj_pos_in[e]
     reach = shape_bound(obj_shape[e], obj_size[e]) + point_radius + 0.001  # 1 mm beyond any contact
     if wp.dot(rel, rel) > reach * reach:  # far from the object: no contact, skip the shape's distance
-        soft_pen_out[e, i] = 0.0
+        soft_pen_out[t] = 0.0
         return
     oq = obj_rot_in[e]
     xl = wp.quat_rotate(wp.quat_inverse(oq), rel)
     pen = point_radius - shape_sdf(obj_shape[e], obj_size[e], xl)
-    soft_pen_out[e, i] = wp.max(pen, 0.0)
+    soft_pen_out[t] = wp.max(pen, 0.0)
     if pen > 0.0:
-        soft_normal_out[e, i] = -wp.quat_rotate(oq, shape_sdf_grad(obj_shape[e], obj_size[e], xl))
+        soft_normal_out[t] = -wp.quat_rotate(oq, shape_sdf_grad(obj_shape[e], obj_size[e], xl))
         wp.atomic_add(soft_count_out, e, 1)
-        wp.atomic_or(soft_bits_out, e, i >> 5, wp.uint32(1) << wp.uint32(i & 31))
+        wp.atomic_or(soft_bits_out, e * num_words + (i >> 5), wp.uint32(1) << wp.uint32(i & 31))
 
 
 @wp.kernel
@@ -123,18 +132,19 @@ def soft_integrate(
     kp: float,
     kd: float,
     h: float,
-    soft_pos_in: wp.array2d(dtype=wp.vec3),
-    soft_vpred_in: wp.array2d(dtype=wp.vec3),
-    soft_force_in: wp.array2d(dtype=wp.vec3),
-    soft_pos_out: wp.array2d(dtype=wp.vec3),
-    soft_vel_out: wp.array2d(dtype=wp.vec3),
+    soft_pos_in: wp.array(dtype=wp.vec3),
+    soft_vpred_in: wp.array(dtype=wp.vec3),
+    soft_force_in: wp.array(dtype=wp.vec3),
+    soft_pos_out: wp.array(dtype=wp.vec3),
+    soft_vel_out: wp.array(dtype=wp.vec3),
 ):
-    """soft_force_in: force of each point on the object [N] (zero where no contact)."""
-    e, i = wp.tid()
+    """Over flat (env, point) views, as soft_predict. soft_force_in: force of each point on the object [N] (zero
+    where no contact)."""
+    t = wp.tid()
     m_eff = point_mass + h * kd + h * h * kp
-    x, v = integrate_point(soft_pos_in[e, i], soft_vpred_in[e, i], soft_force_in[e, i], h, m_eff)
-    soft_pos_out[e, i] = x
-    soft_vel_out[e, i] = v
+    x, v = integrate_point(soft_pos_in[t], soft_vpred_in[t], soft_force_in[t], h, m_eff)
+    soft_pos_out[t] = x
+    soft_vel_out[t] = v
 
 
 @wp.kernel

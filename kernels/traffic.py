@@ -33,8 +33,10 @@ def substep_traffic(soft: bool, num_envs: int = 64) -> dict[str, dict[str, int]]
         row = out.setdefault(name, {"read": 0, "write": 0, "shared": 0, "launches": 0})
         row["launches"] += 1
         seen = set()
+        parent = {id(view): a for a, view in sim._flat.values()}  # a flat view counts as the array it views
         for kind, args in (("write", outputs), ("read", inputs)):
             for a in args:
+                a = parent.get(id(a), a)
                 if not isinstance(a, wp.array) or id(a) in seen:
                     continue
                 seen.add(id(a))

@@ -75,6 +75,11 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     no_bone_v = wp.zeros((1, 1), dtype=wp.vec3, device=dev)
     no_bone_pen = wp.zeros((1, 1), dtype=float, device=dev)
     push = wp.zeros(1, dtype=wp.vec3, device=dev)
+    views: dict[int, tuple] = {}
+
+    def flat(a):  # the 1-d view of a, made once (as HandSim.flat)
+        return views.setdefault(id(a), (a, a.flatten()))[1]
+
     settle, ramp, total = (int(round(t / h)) for t in (settle_s, ramp_s, settle_s + ramp_s + hold_s))
     th = math.radians(theta_deg)
     tilt = 0.0
@@ -84,20 +89,22 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
         g = wp.vec3(0.0, -9.81 * math.sin(turn), -9.81 * math.cos(turn))
         count.zero_()
         bits.zero_()
-        wp.launch(soft_predict, (1, n), device=dev,
-                  inputs=[bone, bone, no_weight, local, local, p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, g,
-                          h, model.obj_shape, model.obj_size, anchors, anchor_rot, anchors, still, still, points[a],
-                          point_vel[a], 0, points[b], pos[a], rot[a]],
-                  outputs=[points[a], point_vel[a], rest, vpred, normal, pen, force, count, bits])
+        f = flat
+        wp.launch(soft_predict, n, device=dev,  # n anchors as bones, one point on each, flat views (HandSim.flat)
+                  inputs=[n, n, 1, bone, bone, no_weight, local, local, p.point_radius, p.point_mass, p.soft_kp,
+                          p.soft_kd, g, h, model.obj_shape, model.obj_size, f(anchors), f(anchor_rot), f(anchors),
+                          f(still), f(still), f(points[a]), f(point_vel[a]), 0, f(points[b]), pos[a], rot[a]],
+                  outputs=[f(points[a]), f(point_vel[a]), f(rest), f(vpred), f(normal), f(pen), f(force), count,
+                           f(bits)])
         wp.launch_tiled(object_step, dim=[1], block_dim=1, device=dev,
                   inputs=[0, model.obj_mass, model.obj_inertia, g, p.contact_stiffness, p.contact_damping,
                           p.friction, p.tangential_damping, n, p.soft_m_eff, h, pos[a], rot[a], vel[a], omega[a],
                           no_bone_v, no_bone_v, no_bone_pen, no_bone_v, count, bits, 1, points[a], normal, pen, vpred,
                           push],
                   outputs=[no_bone_v, force, pos[b], rot[b], vel[b], omega[b]])
-        wp.launch(soft_integrate, (1, n), device=dev,
-                  inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, points[a], vpred, force],
-                  outputs=[points[b], point_vel[b]])
+        wp.launch(soft_integrate, n, device=dev,
+                  inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, f(points[a]), f(vpred), f(force)],
+                  outputs=[f(points[b]), f(point_vel[b])])
         if k >= settle + ramp:
             tilt = max(tilt, 2.0 * math.acos(min(1.0, abs(float(rot[b].numpy()[0][3])))))
     f, nrm = force.numpy()[0], normal.numpy()[0]

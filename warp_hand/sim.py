@@ -142,6 +142,7 @@ class HandSim:
         self._graph = None
         self._recording: list | None = None
         self._commands = None  # CPU: the recorded launches of a policy step (see _replay_step)
+        self._flat: dict[int, tuple[wp.array, wp.array]] = {}  # id(array): (array, its 1-d view), see flat()
         self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
@@ -209,13 +210,15 @@ class HandSim:
         if m.num_points:
             self._zero(d.soft_count)
             self._zero(d.soft_bits)
-            self._launch("soft_predict", soft_predict, (m.num_envs, m.num_points),
-                         inputs=[m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
-                                 p.point_radius, p.point_mass, p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape,
-                                 m.obj_size, d.body_pos, d.body_rot, d.body_com, d.body_vel, d.body_omega, s0.soft_pos,
-                                 s0.soft_vel, int(pending), s1.soft_pos, s0.obj_pos, s0.obj_rot],
-                         outputs=[s0.soft_pos, s0.soft_vel, d.soft_rest, d.soft_vpred, d.soft_normal, d.soft_pen,
-                                  d.soft_force, d.soft_count, d.soft_bits])
+            f = self.flat
+            self._launch("soft_predict", soft_predict, m.num_envs * m.num_points,
+                         inputs=[m.num_points, m.num_bones, d.soft_bits.shape[1], m.point_bone0, m.point_bone1,
+                                 m.point_weight1, m.point_local0, m.point_local1, p.point_radius, p.point_mass,
+                                 p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape, m.obj_size, f(d.body_pos),
+                                 f(d.body_rot), f(d.body_com), f(d.body_vel), f(d.body_omega), f(s0.soft_pos),
+                                 f(s0.soft_vel), int(pending), f(s1.soft_pos), s0.obj_pos, s0.obj_rot],
+                         outputs=[f(s0.soft_pos), f(s0.soft_vel), f(d.soft_rest), f(d.soft_vpred), f(d.soft_normal),
+                                  f(d.soft_pen), f(d.soft_force), d.soft_count, f(d.soft_bits)])
         self.object_solve(s0, s1)
         if m.num_points and integrate:
             self.soft_finish(s0, s1)
@@ -247,9 +250,19 @@ class HandSim:
     def soft_finish(self, s0: HandState, s1: HandState) -> None:
         """The soft points' integration of the substep that started from s0, into s1."""
         m, d, p = self.model, self.derived, self.model.params
-        self._launch("soft_integrate", soft_integrate, (m.num_envs, m.num_points),
-                     inputs=[p.point_mass, p.soft_kp, p.soft_kd, self.dt, s0.soft_pos, d.soft_vpred, d.soft_force],
-                     outputs=[s1.soft_pos, s1.soft_vel])
+        f = self.flat
+        self._launch("soft_integrate", soft_integrate, m.num_envs * m.num_points,
+                     inputs=[p.point_mass, p.soft_kp, p.soft_kd, self.dt, f(s0.soft_pos), f(d.soft_vpred),
+                             f(d.soft_force)],
+                     outputs=[f(s1.soft_pos), f(s1.soft_vel)])
+
+    def flat(self, a: wp.array) -> wp.array:
+        """A 1-d view of the per-env array a ((env, i) at env * a.shape[1] + i), made once and kept: the soft
+        kernels index flat views (kernels.soft.soft_predict says why). The view shares a's memory."""
+        hit = self._flat.get(id(a))
+        if hit is None:
+            hit = self._flat[id(a)] = (a, a.flatten())  # a kept alive with its view, so that its id stays its own
+        return hit[1]
 
     def _zero(self, a: wp.array) -> None:
         if self._recording is not None:
