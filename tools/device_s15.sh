@@ -19,7 +19,9 @@
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
 #            the serial solve of commit eabbc1a (runs/base, carried: `git archive eabbc1a kernels warp_hand train tools
 #            | tar -x -C runs/base`): tools/profile_rollout.py at 8192 envs with $INIT's networks, and the soft bench
-#            at 8192 envs, each in both trees (the lanes first: a call cut short by the device time keeps them)
+#            at 8192 envs, each in both trees (the lanes first: a call cut short by the device time keeps them);
+#            BASES: the older trees, each carried, default runs/base (session 32: "runs/base runs/preflat", the latter
+#            `git archive 26063be ...`, before soft_predict's flat views)
 #   grasp    session 27: tools/grasp_search.py on $GRASP_COUNT (default 128) hand-overs of each shape of the shipped
 #            reactive brain's bank (pipeline_rs5_s22.npz), 64 candidates, 10 rounds, around the shipped soft brain:
 #            which of them any finger motion holds (GRASP_SHAPES, GRASP_CANDIDATES: session 29, whose best offsets
@@ -86,15 +88,19 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
         --json "$OUT/bench_soft_lanes$L.json" > "$OUT/bench_soft_lanes$L.txt" 2>&1
       grep -v '^Warp\|^Module' "$OUT/bench_soft_lanes$L.txt" | tail -1; pack
     done
-    if [ -d runs/base ]; then
-      (cd runs/base && ln -sfn ../../assets assets && ln -sfn ../../reports reports && source tools/device_env.sh
+    L0=${LANES:-32 64}; L0=${L0%% *}
+    for B in ${BASES:-runs/base}; do  # older trees, carried; each run with the first of $LANES (eabbc1a ignores it)
+      [ -d "$B" ] || { echo "no $B"; continue; }
+      n=$(basename "$B")
+      (cd "$B" && ln -sfn "$PWD/../../assets" assets && ln -sfn "$PWD/../../reports" reports && source tools/device_env.sh
+       export WARP_HAND_OBJECT_LANES=$L0
        timeout 100 python tools/profile_rollout.py --device cuda --num-envs 8192 --config "$CFG" --init "$INIT" \
-         --json "$OUT/profile_8192_base.json" > "$OUT/profile_8192_base.txt" 2>&1
-       timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 --json "$OUT/bench_soft_base.json" \
-         > "$OUT/bench_soft_base.txt" 2>&1)
-      echo "base: $(brief "$OUT/profile_8192_base.json")"; grep -v '^Warp\|^Module' "$OUT/bench_soft_base.txt" | tail -2
+         --json "$OUT/profile_8192_$n.json" > "$OUT/profile_8192_$n.txt" 2>&1
+       timeout 60 "${WH[@]}" bench --device cuda --soft --envs 8192 --json "$OUT/bench_soft_$n.json" \
+         > "$OUT/bench_soft_$n.txt" 2>&1)
+      echo "$n: $(brief "$OUT/profile_8192_$n.json")"; grep -v '^Warp\|^Module' "$OUT/bench_soft_$n.txt" | tail -2
       pack
-    fi ;;
+    done ;;
   grasp)
     for shape in ${GRASP_SHAPES:-sphere cube capsule prism}; do
       timeout 150 python tools/grasp_search.py assets/handover/pipeline_rs5_s22.npz --shape $shape \
