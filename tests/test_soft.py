@@ -66,25 +66,41 @@ def test_a_cube_slides_off_the_thesis_palm_at_10_degrees_and_stays_on_the_heel_l
 
 
 def test_rest_positions_follow_the_bones_by_linear_blend_skinning():
-    model = HandBuilder("soft").finalize(1, "cpu")
+    """Two envs in two poses: each env's points on its own bones (soft_predict indexes flat (env, point) views)."""
+    model = HandBuilder("soft").finalize(2, "cpu")
     sim = HandSim(model, substeps=1)  # the rest positions are skinned from the state at the step's start
     spec, soft = model.spec, model.soft
-    q = np.zeros(model.num_links)
-    q[spec.link_index("IndexMCP.x")] = math.radians(60)
-    q[spec.link_index("TMC.x")] = math.radians(30)
+    q = np.zeros((2, model.num_links))
+    q[0, spec.link_index("IndexMCP.x")] = math.radians(60)
+    q[0, spec.link_index("TMC.x")] = math.radians(30)
+    q[1, spec.link_index("MiddleMCP.x")] = math.radians(45)
     reset_all(sim, q, [0, 0, 0], [0, 0, 0, 1.0], FAR_AWAY, [0, 0, 0])
     sim.step()
-    pos, rot = host_fk(spec, q)
-    R = np.stack([quat_to_matrix(r) for r in rot])
-    ref = sum(soft.weights[:, j, None] * (pos[soft.bones[:, j]] + np.einsum("pij,pj->pi", R[soft.bones[:, j]],
-                                                                            soft.local[:, j])) for j in range(2))
-    assert np.abs(sim.derived.soft_rest.numpy()[0] - ref).max() < 1e-5
+    refs = []
+    for e in range(2):
+        pos, rot = host_fk(spec, q[e])
+        R = np.stack([quat_to_matrix(r) for r in rot])
+        refs.append(sum(soft.weights[:, j, None] * (pos[soft.bones[:, j]] + np.einsum(
+            "pij,pj->pi", R[soft.bones[:, j]], soft.local[:, j])) for j in range(2)))
+        assert np.abs(sim.derived.soft_rest.numpy()[e] - refs[e]).max() < 1e-5, e
+    assert np.abs(refs[0] - refs[1]).max() > 0.01  # the two poses differ, so a mixed-up env would show
+    ref = refs[0]
     # the lumbricale curves: its distal end moved with the flexed phalanx, its attachment end did not
     k = soft.names.index("lumbricale_index")
     sel = soft.mesh_of_point == k
     moved = np.linalg.norm(ref[sel] - soft.rest[sel], axis=1)
     w1 = soft.weights[sel, 1]
     assert moved[w1 == 0].max() < 1e-9 and moved[w1 == 1].min() > 0.005
+
+
+def test_flat_views_write_through_to_their_arrays():
+    model = HandBuilder("soft").finalize(2, "cpu")
+    sim = HandSim(model)
+    a = sim.state.soft_vel
+    v = sim.flat(a)
+    assert v is sim.flat(a) and v.shape == (2 * model.num_points,)
+    v.fill_(wp.vec3(1.0, 2.0, 3.0))
+    assert np.array_equal(a.numpy()[1, -1], [1.0, 2.0, 3.0])
 
 
 def settle(sim):
