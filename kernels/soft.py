@@ -85,8 +85,9 @@ def soft_predict(
     soft_bits_out: wp.array(dtype=wp.uint32),
 ):
     """One thread per (env, point) of a 1-d launch over num_envs * num_points, on flat views of the per-env
-    arrays (HandSim.flat): on the CPU a 2-d array access costs several ns more than a 1-d one, and this kernel
-    made of them was 35-38% faster flat (BENCHMARKS.md, session 32); the arithmetic is the same, bit for bit."""
+    arrays (HandSim.flat): on the CPU a 2-d array access costs several ns more than a 1-d one, and flat this
+    kernel took 19% less time at one env and 38% less at 16 (BENCHMARKS.md, session 32); the arithmetic is the
+    same, bit for bit."""
     t = wp.tid()
     e = t / num_points
     i = t - e * num_points

@@ -80,6 +80,7 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     def flat(a):  # the 1-d view of a, made once (as HandSim.flat)
         return views.setdefault(id(a), (a, a.flatten()))[1]
 
+    f = flat
     settle, ramp, total = (int(round(t / h)) for t in (settle_s, ramp_s, settle_s + ramp_s + hold_s))
     th = math.radians(theta_deg)
     tilt = 0.0
@@ -89,7 +90,6 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
         g = wp.vec3(0.0, -9.81 * math.sin(turn), -9.81 * math.cos(turn))
         count.zero_()
         bits.zero_()
-        f = flat
         wp.launch(soft_predict, n, device=dev,  # n anchors as bones, one point on each, flat views (HandSim.flat)
                   inputs=[n, n, 1, bone, bone, no_weight, local, local, p.point_radius, p.point_mass, p.soft_kp,
                           p.soft_kd, g, h, model.obj_shape, model.obj_size, f(anchors), f(anchor_rot), f(anchors),

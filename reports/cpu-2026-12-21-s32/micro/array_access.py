@@ -1,76 +1,111 @@
-import time, numpy as np, warp as wp
-wp.config.quiet = True
-wp.init()
-N = 1424; E = 1
-@wp.kernel
-def k2(a: wp.array2d(dtype=wp.vec3), out: wp.array2d(dtype=wp.vec3)):
-    e, i = wp.tid()
-    out[e, i] = a[e, i]
-@wp.kernel
-def k20(a: wp.array2d(dtype=wp.vec3), out: wp.array2d(dtype=wp.vec3),
-        a1: wp.array2d(dtype=wp.vec3), a2: wp.array2d(dtype=wp.vec3), a3: wp.array2d(dtype=wp.vec3), a4: wp.array2d(dtype=wp.vec3),
-        a5: wp.array2d(dtype=wp.vec3), a6: wp.array2d(dtype=wp.vec3), a7: wp.array2d(dtype=wp.vec3), a8: wp.array2d(dtype=wp.vec3),
-        a9: wp.array2d(dtype=wp.vec3), a10: wp.array2d(dtype=wp.vec3), a11: wp.array2d(dtype=wp.vec3), a12: wp.array2d(dtype=wp.vec3),
-        a13: wp.array2d(dtype=wp.vec3), a14: wp.array2d(dtype=wp.vec3), a15: wp.array2d(dtype=wp.vec3), a16: wp.array2d(dtype=wp.vec3),
-        a17: wp.array2d(dtype=wp.vec3), a18: wp.array2d(dtype=wp.vec3)):
-    e, i = wp.tid()
-    out[e, i] = a[e, i]
-@wp.kernel
-def k20use(a: wp.array2d(dtype=wp.vec3), out: wp.array2d(dtype=wp.vec3),
-        a1: wp.array2d(dtype=wp.vec3), a2: wp.array2d(dtype=wp.vec3), a3: wp.array2d(dtype=wp.vec3), a4: wp.array2d(dtype=wp.vec3),
-        a5: wp.array2d(dtype=wp.vec3), a6: wp.array2d(dtype=wp.vec3), a7: wp.array2d(dtype=wp.vec3), a8: wp.array2d(dtype=wp.vec3),
-        a9: wp.array2d(dtype=wp.vec3), a10: wp.array2d(dtype=wp.vec3), a11: wp.array2d(dtype=wp.vec3), a12: wp.array2d(dtype=wp.vec3),
-        a13: wp.array2d(dtype=wp.vec3), a14: wp.array2d(dtype=wp.vec3), a15: wp.array2d(dtype=wp.vec3), a16: wp.array2d(dtype=wp.vec3),
-        a17: wp.array2d(dtype=wp.vec3), a18: wp.array2d(dtype=wp.vec3)):
-    e, i = wp.tid()
-    s = a[e, i] + a1[e, i] + a2[e, i] + a3[e, i] + a4[e, i] + a5[e, i] + a6[e, i] + a7[e, i] + a8[e, i]
-    out[e, i] = s
-    a9[e, i] = s; a10[e, i] = s; a11[e, i] = s; a12[e, i] = s; a13[e, i] = s; a14[e, i] = s; a15[e, i] = s; a16[e, i] = s; a17[e, i] = s
-@wp.kernel
-def k20use1(a: wp.array(dtype=wp.vec3), out: wp.array(dtype=wp.vec3),
-        a1: wp.array(dtype=wp.vec3), a2: wp.array(dtype=wp.vec3), a3: wp.array(dtype=wp.vec3), a4: wp.array(dtype=wp.vec3),
-        a5: wp.array(dtype=wp.vec3), a6: wp.array(dtype=wp.vec3), a7: wp.array(dtype=wp.vec3), a8: wp.array(dtype=wp.vec3),
-        a9: wp.array(dtype=wp.vec3), a10: wp.array(dtype=wp.vec3), a11: wp.array(dtype=wp.vec3), a12: wp.array(dtype=wp.vec3),
-        a13: wp.array(dtype=wp.vec3), a14: wp.array(dtype=wp.vec3), a15: wp.array(dtype=wp.vec3), a16: wp.array(dtype=wp.vec3),
-        a17: wp.array(dtype=wp.vec3), a18: wp.array(dtype=wp.vec3)):
-    i = wp.tid()
-    s = a[i] + a1[i] + a2[i] + a3[i] + a4[i] + a5[i] + a6[i] + a7[i] + a8[i]
-    out[i] = s
-    a9[i] = s; a10[i] = s; a11[i] = s; a12[i] = s; a13[i] = s; a14[i] = s; a15[i] = s; a16[i] = s; a17[i] = s
+"""Session 32: what a 2-d array access costs in a Warp CPU kernel against a 1-d one (1,424 threads; each reads
+9 vec3 and writes 10, or reads 18 and writes one; recorded launches, as HandSim replays them).
+
+    OMP_NUM_THREADS=1 taskset -c 1 python reports/cpu-2026-12-21-s32/micro/array_access.py
+"""
+import time
+
+import warp as wp
+
+N, E = 1424, 1
+A2 = wp.array2d(dtype=wp.vec3)
+A1 = wp.array(dtype=wp.vec3)
+
 
 @wp.kernel
-def k20use2a(n: int, a: wp.array2d(dtype=wp.vec3), out: wp.array2d(dtype=wp.vec3),
-        a1: wp.array2d(dtype=wp.vec3), a2: wp.array2d(dtype=wp.vec3), a3: wp.array2d(dtype=wp.vec3), a4: wp.array2d(dtype=wp.vec3),
-        a5: wp.array2d(dtype=wp.vec3), a6: wp.array2d(dtype=wp.vec3), a7: wp.array2d(dtype=wp.vec3), a8: wp.array2d(dtype=wp.vec3),
-        a9: wp.array2d(dtype=wp.vec3), a10: wp.array2d(dtype=wp.vec3), a11: wp.array2d(dtype=wp.vec3), a12: wp.array2d(dtype=wp.vec3),
-        a13: wp.array2d(dtype=wp.vec3), a14: wp.array2d(dtype=wp.vec3), a15: wp.array2d(dtype=wp.vec3), a16: wp.array2d(dtype=wp.vec3),
-        a17: wp.array2d(dtype=wp.vec3), a18: wp.array2d(dtype=wp.vec3)):
+def copy_2d(a: A2, out: A2):
+    e, i = wp.tid()
+    out[e, i] = a[e, i]
+
+
+@wp.kernel
+def copy_2d_18_unused(a: A2, out: A2, u: A2, v: A2, w: A2, x: A2, y: A2, z: A2, a1: A2, a2: A2, a3: A2,
+                      a4: A2, a5: A2, a6: A2, a7: A2, a8: A2, a9: A2, a10: A2, a11: A2, a12: A2):
+    e, i = wp.tid()
+    out[e, i] = a[e, i]
+
+
+@wp.kernel
+def rw_2d(r0: A2, r1: A2, r2: A2, r3: A2, r4: A2, r5: A2, r6: A2, r7: A2, r8: A2,
+          w0: A2, w1: A2, w2: A2, w3: A2, w4: A2, w5: A2, w6: A2, w7: A2, w8: A2, w9: A2):
+    e, i = wp.tid()
+    s = r0[e, i] + r1[e, i] + r2[e, i] + r3[e, i] + r4[e, i] + r5[e, i] + r6[e, i] + r7[e, i] + r8[e, i]
+    w0[e, i] = s
+    w1[e, i] = s
+    w2[e, i] = s
+    w3[e, i] = s
+    w4[e, i] = s
+    w5[e, i] = s
+    w6[e, i] = s
+    w7[e, i] = s
+    w8[e, i] = s
+    w9[e, i] = s
+
+
+@wp.kernel
+def rw_1d(r0: A1, r1: A1, r2: A1, r3: A1, r4: A1, r5: A1, r6: A1, r7: A1, r8: A1,
+          w0: A1, w1: A1, w2: A1, w3: A1, w4: A1, w5: A1, w6: A1, w7: A1, w8: A1, w9: A1):
+    t = wp.tid()
+    s = r0[t] + r1[t] + r2[t] + r3[t] + r4[t] + r5[t] + r6[t] + r7[t] + r8[t]
+    w0[t] = s
+    w1[t] = s
+    w2[t] = s
+    w3[t] = s
+    w4[t] = s
+    w5[t] = s
+    w6[t] = s
+    w7[t] = s
+    w8[t] = s
+    w9[t] = s
+
+
+@wp.kernel
+def rw_2d_1d_launch(n: int, r0: A2, r1: A2, r2: A2, r3: A2, r4: A2, r5: A2, r6: A2, r7: A2, r8: A2,
+                    w0: A2, w1: A2, w2: A2, w3: A2, w4: A2, w5: A2, w6: A2, w7: A2, w8: A2, w9: A2):
     t = wp.tid()
     e = t / n
     i = t - e * n
-    s = a[e, i] + a1[e, i] + a2[e, i] + a3[e, i] + a4[e, i] + a5[e, i] + a6[e, i] + a7[e, i] + a8[e, i]
-    out[e, i] = s
-    a9[e, i] = s; a10[e, i] = s; a11[e, i] = s; a12[e, i] = s; a13[e, i] = s; a14[e, i] = s; a15[e, i] = s; a16[e, i] = s; a17[e, i] = s
+    s = r0[e, i] + r1[e, i] + r2[e, i] + r3[e, i] + r4[e, i] + r5[e, i] + r6[e, i] + r7[e, i] + r8[e, i]
+    w0[e, i] = s
+    w1[e, i] = s
+    w2[e, i] = s
+    w3[e, i] = s
+    w4[e, i] = s
+    w5[e, i] = s
+    w6[e, i] = s
+    w7[e, i] = s
+    w8[e, i] = s
+    w9[e, i] = s
+
+
 @wp.kernel
-def k20read(a: wp.array2d(dtype=wp.vec3), out: wp.array2d(dtype=wp.vec3),
-        a1: wp.array2d(dtype=wp.vec3), a2: wp.array2d(dtype=wp.vec3), a3: wp.array2d(dtype=wp.vec3), a4: wp.array2d(dtype=wp.vec3),
-        a5: wp.array2d(dtype=wp.vec3), a6: wp.array2d(dtype=wp.vec3), a7: wp.array2d(dtype=wp.vec3), a8: wp.array2d(dtype=wp.vec3),
-        a9: wp.array2d(dtype=wp.vec3), a10: wp.array2d(dtype=wp.vec3), a11: wp.array2d(dtype=wp.vec3), a12: wp.array2d(dtype=wp.vec3),
-        a13: wp.array2d(dtype=wp.vec3), a14: wp.array2d(dtype=wp.vec3), a15: wp.array2d(dtype=wp.vec3), a16: wp.array2d(dtype=wp.vec3),
-        a17: wp.array2d(dtype=wp.vec3), a18: wp.array2d(dtype=wp.vec3)):
+def read18_2d(r0: A2, r1: A2, r2: A2, r3: A2, r4: A2, r5: A2, r6: A2, r7: A2, r8: A2,
+              r9: A2, r10: A2, r11: A2, r12: A2, r13: A2, r14: A2, r15: A2, r16: A2, r17: A2, out: A2):
     e, i = wp.tid()
-    s = a[e, i] + a1[e, i] + a2[e, i] + a3[e, i] + a4[e, i] + a5[e, i] + a6[e, i] + a7[e, i] + a8[e, i]
-    s = s + a9[e, i] + a10[e, i] + a11[e, i] + a12[e, i] + a13[e, i] + a14[e, i] + a15[e, i] + a16[e, i] + a17[e, i]
+    s = r0[e, i] + r1[e, i] + r2[e, i] + r3[e, i] + r4[e, i] + r5[e, i] + r6[e, i] + r7[e, i] + r8[e, i]
+    s = s + r9[e, i] + r10[e, i] + r11[e, i] + r12[e, i] + r13[e, i] + r14[e, i] + r15[e, i] + r16[e, i] + r17[e, i]
     out[e, i] = s
-arrs = [wp.zeros((E, N), dtype=wp.vec3) for _ in range(20)]
-arrs1 = [wp.zeros(N, dtype=wp.vec3) for _ in range(20)]
-for name, k, dim, args in [("k2", k2, (E, N), arrs[:2]), ("k20", k20, (E, N), arrs), ("k20use", k20use, (E, N), arrs), ("k20use1d", k20use1, N, arrs1), ("2d arr 1d tid", k20use2a, E * N, [N] + arrs), ("k20read", k20read, (E, N), arrs)]:
-    cmd = wp.launch(k, dim, args, record_cmd=True)
-    cmd.launch()
-    best = 1e9
-    for rep in range(5):
-        t = time.perf_counter()
-        for _ in range(3000):
-            cmd.launch()
-        best = min(best, (time.perf_counter() - t) / 3000)
-    print(f"{name:10s} {best*1e6:7.1f} us/launch {best*1e9/N:6.1f} ns/point")
+
+
+def main():
+    wp.config.quiet = True
+    a2 = [wp.zeros((E, N), dtype=wp.vec3) for _ in range(20)]
+    a1 = [wp.zeros(E * N, dtype=wp.vec3) for _ in range(19)]
+    cases = [("copy, 2-d", copy_2d, (E, N), a2[:2]), ("copy, 2-d, 18 unused arrays", copy_2d_18_unused, (E, N), a2),
+             ("9 reads 10 writes, 2-d", rw_2d, (E, N), a2[:19]), ("9 reads 10 writes, 1-d", rw_1d, E * N, a1),
+             ("the same 2-d, 1-d launch", rw_2d_1d_launch, E * N, [N] + a2[:19]),
+             ("18 reads 1 write, 2-d", read18_2d, (E, N), a2[:19])]
+    for name, k, dim, args in cases:
+        cmd = wp.launch(k, dim, args, record_cmd=True)
+        cmd.launch()
+        best = 1e9
+        for _ in range(5):
+            t = time.perf_counter()
+            for _ in range(3000):
+                cmd.launch()
+            best = min(best, (time.perf_counter() - t) / 3000)
+        print(f"{name:30s} {best * 1e6:7.1f} us/launch {best * 1e9 / N:6.1f} ns/thread")
+
+
+if __name__ == "__main__":
+    main()
