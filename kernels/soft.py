@@ -1,4 +1,4 @@
-"""The soft muscle layer: point masses on PD springs toward skinned rest positions, over (env, point).
+"""The soft muscle layer: point masses on PD springs toward skinned rest positions, over flat (env, point) views.
 
 Each point (1 g) is pulled toward its rest position x_r (linear blend of at most two bones) by
 f = kp (x_r - x) + kd (v_r - v) + m g. The spring and damper are implicit, so without contact
@@ -19,19 +19,16 @@ from .geometry import shape_bound, shape_sdf, shape_sdf_grad
 
 
 @wp.func
-def bone_point(b: int, local: wp.vec3, e: int, body_pos: wp.array2d(dtype=wp.vec3),
-               body_rot: wp.array2d(dtype=wp.quat)):
-    """World position of a point fixed at `local` in bone b's frame."""
-    return body_pos[e, b] + wp.quat_rotate(body_rot[e, b], local)
+def bone_point(b: int, local: wp.vec3, body_pos: wp.array(dtype=wp.vec3), body_rot: wp.array(dtype=wp.quat)):
+    """World position of a point fixed at `local` in the frame of bone b, its flat (env, bone) index."""
+    return body_pos[b] + wp.quat_rotate(body_rot[b], local)
 
 
 @wp.func
-def skin(b0: int, b1: int, w1: float, local0: wp.vec3, local1: wp.vec3, e: int,
-         body_pos: wp.array2d(dtype=wp.vec3), body_rot: wp.array2d(dtype=wp.quat)):
-    """Linear blend of a point's positions on its two bones; also returns them."""
-    x0 = bone_point(b0, local0, e, body_pos, body_rot)
-    x1 = bone_point(b1, local1, e, body_pos, body_rot)
-    return x0 * (1.0 - w1) + x1 * w1, x0, x1
+def skin(b0: int, b1: int, w1: float, local0: wp.vec3, local1: wp.vec3, body_pos: wp.array(dtype=wp.vec3),
+         body_rot: wp.array(dtype=wp.quat)):
+    """Linear blend of a point's positions on its two bones (flat (env, bone) indices)."""
+    return bone_point(b0, local0, body_pos, body_rot) * (1.0 - w1) + bone_point(b1, local1, body_pos, body_rot) * w1
 
 
 @wp.func
@@ -93,12 +90,12 @@ def soft_predict(
     i = t - e * num_points
     b0 = e * num_bones + point_bone0[i]
     w1 = point_weight1[i]
-    x0 = body_pos_in[b0] + wp.quat_rotate(body_rot_in[b0], point_local0[i])
+    x0 = bone_point(b0, point_local0[i], body_pos_in, body_rot_in)
     xr = x0
     vr = body_vel_in[b0] + wp.cross(body_omega_in[b0], x0 - body_com_in[b0])
     if w1 != 0.0:  # on two bones (489 of the 1,424 points; the others skip the second bone)
         b1 = e * num_bones + point_bone1[i]
-        x1 = body_pos_in[b1] + wp.quat_rotate(body_rot_in[b1], point_local1[i])
+        x1 = bone_point(b1, point_local1[i], body_pos_in, body_rot_in)
         v1 = body_vel_in[b1] + wp.cross(body_omega_in[b1], x1 - body_com_in[b1])
         xr = x0 * (1.0 - w1) + x1 * w1
         vr = vr * (1.0 - w1) + v1 * w1
@@ -150,22 +147,26 @@ def soft_integrate(
 
 @wp.kernel
 def soft_reset(
+    num_points: int,
+    num_bones: int,
     mask: wp.array(dtype=int),
     point_bone0: wp.array(dtype=int),
     point_bone1: wp.array(dtype=int),
     point_weight1: wp.array(dtype=float),
     point_local0: wp.array(dtype=wp.vec3),
     point_local1: wp.array(dtype=wp.vec3),
-    body_pos_in: wp.array2d(dtype=wp.vec3),
-    body_rot_in: wp.array2d(dtype=wp.quat),
-    soft_pos_out: wp.array2d(dtype=wp.vec3),
-    soft_vel_out: wp.array2d(dtype=wp.vec3),
+    body_pos_in: wp.array(dtype=wp.vec3),
+    body_rot_in: wp.array(dtype=wp.quat),
+    soft_pos_out: wp.array(dtype=wp.vec3),
+    soft_vel_out: wp.array(dtype=wp.vec3),
 ):
-    """Put the points of the masked envs at rest on their (already reset) bones."""
-    e, i = wp.tid()
+    """Put the points of the masked envs at rest on their (already reset) bones; over flat views, as soft_predict."""
+    t = wp.tid()
+    e = t / num_points
+    i = t - e * num_points
     if mask[e] == 0:
         return
-    xr, x0, x1 = skin(point_bone0[i], point_bone1[i], point_weight1[i], point_local0[i], point_local1[i], e,
-                      body_pos_in, body_rot_in)
-    soft_pos_out[e, i] = xr
-    soft_vel_out[e, i] = wp.vec3()
+    base = e * num_bones
+    soft_pos_out[t] = skin(base + point_bone0[i], base + point_bone1[i], point_weight1[i], point_local0[i],
+                           point_local1[i], body_pos_in, body_rot_in)
+    soft_vel_out[t] = wp.vec3()

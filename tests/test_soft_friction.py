@@ -75,12 +75,9 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     no_bone_v = wp.zeros((1, 1), dtype=wp.vec3, device=dev)
     no_bone_pen = wp.zeros((1, 1), dtype=float, device=dev)
     push = wp.zeros(1, dtype=wp.vec3, device=dev)
-    views: dict[int, tuple] = {}
+    def f(a):  # the soft kernels take 1-d views of the (env, point) arrays (HandSim.flat)
+        return a.flatten()
 
-    def flat(a):  # the 1-d view of a, made once (as HandSim.flat)
-        return views.setdefault(id(a), (a, a.flatten()))[1]
-
-    f = flat
     settle, ramp, total = (int(round(t / h)) for t in (settle_s, ramp_s, settle_s + ramp_s + hold_s))
     th = math.radians(theta_deg)
     tilt = 0.0

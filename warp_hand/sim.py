@@ -367,10 +367,11 @@ class HandSim:
                               self.derived.touch_seen])
         if m.num_points:  # the points start at rest on the reset bones
             self.kinematics(s)
-            self._launch("soft_reset", soft_reset, (m.num_envs, m.num_points),
-                         inputs=[mask, m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
-                                 self.derived.body_pos, self.derived.body_rot],
-                         outputs=[s.soft_pos, s.soft_vel])
+            d, f = self.derived, self.flat
+            self._launch("soft_reset", soft_reset, m.num_envs * m.num_points,
+                         inputs=[m.num_points, m.num_bones, mask, m.point_bone0, m.point_bone1, m.point_weight1,
+                                 m.point_local0, m.point_local1, f(d.body_pos), f(d.body_rot)],
+                         outputs=[f(s.soft_pos), f(s.soft_vel)])
 
     # --- host-side diagnostics (not for the hot path) --------------------------------------------
     def energy(self) -> np.ndarray:
@@ -400,10 +401,11 @@ class HandSim:
             # spring energy toward the rest positions skinned on the bones of this state (soft_reset's skinning
             # into scratch arrays; derived.soft_rest holds the last substep's, stale in an env reset since)
             rest, scratch = wp.empty_like(s.soft_pos), wp.empty_like(s.soft_vel)
-            wp.launch(soft_reset, dim=(m.num_envs, m.num_points),
-                      inputs=[wp.ones(m.num_envs, dtype=int, device=m.device), m.point_bone0, m.point_bone1,
-                              m.point_weight1, m.point_local0, m.point_local1, d.body_pos, d.body_rot],
-                      outputs=[rest, scratch], device=m.device)
+            wp.launch(soft_reset, dim=m.num_envs * m.num_points,
+                      inputs=[m.num_points, m.num_bones, wp.ones(m.num_envs, dtype=int, device=m.device),
+                              m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
+                              self.flat(d.body_pos), self.flat(d.body_rot)],
+                      outputs=[rest.flatten(), scratch.flatten()], device=m.device)
             e_hand += (0.5 * pm * (v**2).sum(-1) - pm * (x @ g)).sum(-1)
             e_hand += 0.5 * m.params.soft_kp * ((x - rest.numpy()) ** 2).sum(-1).sum(-1)
         return e_hand + e_obj
