@@ -1,4 +1,5 @@
-"""tools/cpu_commands.py: every recorded command of a substep is timed, and the JSON adds them up."""
+"""tools/cpu_commands.py: every recorded command of a substep is timed, the JSON adds them up, and the CPU graph's
+substep is timed beside them."""
 import json
 
 from conftest import load_tool
@@ -16,3 +17,4 @@ def test_each_command_of_a_substep_is_timed(tmp_path):
     assert all(row["us"] > 0 for row in r["commands"])
     assert abs(r["substep_us"] - sum(row["us"] for row in r["commands"])) < 0.05
     assert r["threads_of_copy"] == 2 and r["empty_kernel_us"] > 0
+    assert r["graph_substep_us"] > 0  # the same substep from the CPU graph

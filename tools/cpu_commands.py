@@ -1,12 +1,14 @@
-"""What each launch of a substep costs on the CPU (issue 8's CPU target), timed as the simulator replays it.
+"""What each launch of a substep costs on the CPU (issue 8's CPU target), and what the substep costs as a graph.
 
     python tools/cpu_commands.py [--envs 1] [--hand soft] [--repeats 2000] [--json OUT]
 
 `warp-hand bench`'s per-kernel pass synchronizes and times around every launch, which at one env costs more
 than the kernels (its sum was 1.8 ms a substep where the substep takes 0.56 ms, session 31). This builds the
-HandSim as the bench does, lets it record its CPU commands (HandSim._replay_step: warp's record_cmd), and replays
-each command of one substep --repeats times on its own. Also timed, as the floor of any launch: an empty kernel
-over one thread and a vec3 copy over one thread per soft point. The object sits where the reset leaves it (no
+HandSim as the bench does, with use_graph=False lets it record its CPU commands (HandSim._replay_step: warp's
+record_cmd), and replays each command of one substep --repeats times on its own. Also timed, as the floor of any
+launch: an empty kernel over one thread and a vec3 copy over one thread per soft point; and, as the simulator
+steps on the CPU since session 33, one substep of a 40-substep policy step replayed from its CPU graph
+(HandSim.use_graph), with no Python between its launches. The object sits where the reset leaves it (no
 contact), so the contact work is left out. Compare figures from the same run only: this VM's speed drifts by up
 to 4x over hours (BENCHMARKS.md, session 30).
 """
@@ -33,6 +35,9 @@ def _empty(a: wp.array(dtype=float)):
 def _copy(a: wp.array2d(dtype=wp.vec3), b: wp.array2d(dtype=wp.vec3)):
     e, i = wp.tid()
     b[e, i] = a[e, i]
+
+
+GRAPH_SUBSTEPS = 40  # a policy step at 25 Hz
 
 
 def per_call_us(fn, repeats: int) -> float:
@@ -71,7 +76,7 @@ def main(argv=None) -> int:
     device = wp.get_device("cpu")
     model = HandBuilder(a.hand).finalize(a.envs, device)
     model.set_object_shapes(np.zeros(a.envs, int))
-    sim = HandSim(model, substeps=2)
+    sim = HandSim(model, substeps=2, use_graph=False)
     sim.step()  # records the commands
     soft = model.num_points > 0
     # HandSim._replay_step's key (pending, integrate, parity) of a substep inside a policy step: with a soft layer
@@ -85,11 +90,16 @@ def main(argv=None) -> int:
     copy = wp.launch(_copy, dim=(a.envs, n), inputs=[src, dst], device=device, record_cmd=True)
     floor = {"empty_kernel_us": round(per_call_us(empty.launch, a.repeats), 2),
              "vec3_copy_us": round(per_call_us(copy.launch, a.repeats), 2), "threads_of_copy": a.envs * n}
+    graph_sim = HandSim(model, substeps=GRAPH_SUBSTEPS)  # the same substeps from the CPU graph (HandSim.use_graph)
+    floor["graph_substep_us"] = round(per_call_us(graph_sim.step, max(a.repeats // GRAPH_SUBSTEPS, 1))
+                                      / GRAPH_SUBSTEPS, 2)
     total = sum(r["us"] for r in rows)
     for r in rows:
         print(f"{r['command']:34s} {r['us']:9.1f} us  {100 * r['us'] / total:5.1f}%")
     print(f"{'one substep':34s} {total:9.1f} us  (of {a.envs} env(s): {1e3 / total / a.envs:.2f}x real time for "
           f"each at 1 kHz)")
+    print(f"{'one substep from the CPU graph':34s} {floor['graph_substep_us']:9.1f} us  (a policy step of "
+          f"{GRAPH_SUBSTEPS}: {1e3 / floor['graph_substep_us'] / a.envs:.2f}x real time)")
     print(f"floor: an empty launch {floor['empty_kernel_us']:.1f} us; a vec3 copy over {floor['threads_of_copy']} "
           f"threads {floor['vec3_copy_us']:.1f} us ({1e3 * floor['vec3_copy_us'] / floor['threads_of_copy']:.1f} ns "
           f"a thread)")

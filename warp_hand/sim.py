@@ -1,8 +1,9 @@
 """The batched hand simulator: state, control and the substep loop.
 
 All arrays are world-major: (num_envs, ...) with units in the field comments. Two HandStates swap
-each substep; on CUDA the substeps of one policy step are captured once as a CUDA graph and
-replayed, with no host synchronisation inside.
+each substep; the substeps of one policy step are captured once as a graph and replayed (a CUDA graph
+on a GPU, with no host synchronisation inside; Warp's CPU graph on the CPU, with no Python between the
+launches).
 """
 from __future__ import annotations
 
@@ -136,9 +137,10 @@ class HandSim:
         self.control = HandControl(model)
         self.derived = Derived(model)
         self.timers: dict[str, float] | None = None
-        self.use_graph = model.device.is_cuda if use_graph is None else use_graph
-        if self.use_graph and not model.device.is_cuda:
-            raise ValueError("CUDA graphs need a CUDA device")
+        self.use_graph = True if use_graph is None else use_graph
+        """Capture a policy step's launches once as a graph and replay it (wp.capture_launch): a CUDA graph on a
+        GPU, on the CPU Warp's own graph (APIC), which replays the launches in C++ with no Python between them
+        (BENCHMARKS.md, session 33). False: launch kernel by kernel (on the CPU from recorded commands)."""
         self._graph = None
         self._recording: list | None = None
         self._commands = None  # CPU: the recorded launches of a policy step (see _replay_step)
@@ -279,10 +281,11 @@ class HandSim:
             self._recording = None
 
     def _replay_step(self) -> None:
-        """The CPU path: every launch of a policy step recorded once with its arguments packed (warp's
-        record_cmd) and replayed, as packing the arguments costs more than the kernels at a few envs. The
-        arrays never change, so the commands stay valid; substeps alternate between two recorded parities, each
-        recorded with and without the soft integration folded in (an observer needs every substep whole)."""
+        """The CPU path without the graph (use_graph=False, or an observer that needs every substep): every launch
+        of a policy step recorded once with its arguments packed (warp's record_cmd) and replayed, as packing the
+        arguments costs more than the kernels at a few envs. The arrays never change, so the commands stay valid;
+        substeps alternate between two recorded parities, each recorded with and without the soft integration
+        folded in (an observer needs every substep whole)."""
         if self._commands is None:
             soft = self.model.num_points > 0
             a, b = self.state, self._next

@@ -1,0 +1,47 @@
+"""On the CPU a policy step is captured once as a Warp graph (APIC) and replayed; it gives the same states, bit
+for bit, as the launches one by one, with contact, with an odd number of substeps (the last state copied back)
+and with resets between steps."""
+import numpy as np
+import pytest
+
+from warp_hand.model import HandBuilder
+from warp_hand.rotations import quat_axis_angle
+from warp_hand.scenarios import random_targets, random_throws, reset_all
+from warp_hand.sim import HandSim
+
+
+def rollout(use_graph: bool, hand: str, substeps: int, n: int = 8, steps: int = 8, seed: int = 5):
+    model = HandBuilder(hand).finalize(n, "cpu")
+    rng = np.random.default_rng(seed)
+    model.set_object_shapes(rng.integers(0, 4, n))
+    sim = HandSim(model, substeps=substeps, use_graph=use_graph)
+    wrist_pos = np.tile([0.0, 1.2, 0.0], (n, 1))
+    wrist_rot = np.stack([quat_axis_angle(a, rng.uniform(0, np.pi)) for a in rng.normal(size=(n, 3))])
+    throw = random_throws(model, rng, wrist_pos, wrist_rot)
+    reset_all(sim, np.zeros(model.num_links), wrist_pos, wrist_rot, *throw)
+    out, touched = [], 0
+    for k in range(steps):
+        if k == steps - 2:  # a reset between two replays of the graph
+            reset_all(sim, np.zeros(model.num_links), wrist_pos, wrist_rot, *random_throws(model, rng, wrist_pos,
+                                                                                          wrist_rot))
+        sim.control.q_target.assign(random_targets(model, rng))
+        sim.control.wrist_vel_cmd.assign(rng.normal(0.0, 0.2, (n, 3)).astype(np.float32))
+        sim.step()
+        touched += int(sim.derived.touch_seen.numpy().sum()) + int((sim.derived.contact_pen.numpy() > 0).sum())
+        arrays = [sim.state.q, sim.state.qd, sim.state.obj_pos, sim.state.obj_vel, sim.state.wrist_pos]
+        if model.num_points:
+            arrays += [sim.state.soft_pos, sim.state.soft_vel]
+        out.append([a.numpy().copy() for a in arrays])
+    return out, touched, sim
+
+
+@pytest.mark.parametrize("hand,substeps", [("soft", 20), ("soft", 15), ("skeleton", 15)])
+def test_cpu_graph_equals_launches(hand, substeps):
+    a, touched, sim = rollout(True, hand, substeps)
+    assert sim._graph is not None and sim._commands is None  # the graph ran, not the recorded commands
+    b, _, sim = rollout(False, hand, substeps)
+    assert sim._graph is None and sim._commands is not None
+    assert touched > 0  # the throws reach the hand: contact is part of what is compared
+    for step_a, step_b in zip(a, b):
+        for x, y in zip(step_a, step_b):
+            assert np.array_equal(x, y)
