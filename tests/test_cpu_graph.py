@@ -1,6 +1,6 @@
-"""On the CPU a policy step is captured once as a Warp graph (APIC) and replayed; it gives the same states, bit
-for bit, as the launches one by one, with contact, with an odd number of substeps (the last state copied back)
-and with resets between steps."""
+"""On the CPU a policy step is captured once as a Warp graph (APIC) and replayed (with an observer, one graph a
+substep); it gives the same states, bit for bit, as the launches one by one, with contact, with an odd number of
+substeps (the last state copied back) and with a reset between steps."""
 import numpy as np
 import pytest
 
@@ -10,11 +10,16 @@ from warp_hand.scenarios import random_targets, random_throws, reset_all
 from warp_hand.sim import HandSim
 
 
-def rollout(use_graph: bool, hand: str, substeps: int, n: int = 8, steps: int = 8, seed: int = 5):
+def rollout(use_graph: bool, hand: str, substeps: int, n: int = 8, steps: int = 8, seed: int = 5,
+            observe: bool = False):
     model = HandBuilder(hand).finalize(n, "cpu")
     rng = np.random.default_rng(seed)
     model.set_object_shapes(rng.integers(0, 4, n))
     sim = HandSim(model, substeps=substeps, use_graph=use_graph)
+    seen = []  # with an observer: what it is shown after every substep
+    if observe:
+        sim.observer = lambda state: seen.append([state.obj_pos.numpy().copy(), state.q.numpy().copy()]
+                                                 + ([state.soft_pos.numpy().copy()] if model.num_points else []))
     wrist_pos = np.tile([0.0, 1.2, 0.0], (n, 1))
     wrist_rot = np.stack([quat_axis_angle(a, rng.uniform(0, np.pi)) for a in rng.normal(size=(n, 3))])
     throw = random_throws(model, rng, wrist_pos, wrist_rot)
@@ -32,7 +37,7 @@ def rollout(use_graph: bool, hand: str, substeps: int, n: int = 8, steps: int = 
         if model.num_points:
             arrays += [sim.state.soft_pos, sim.state.soft_vel]
         out.append([a.numpy().copy() for a in arrays])
-    return out, touched, sim
+    return out + seen, touched, sim
 
 
 @pytest.mark.parametrize("hand,substeps", [("soft", 20), ("soft", 15), ("skeleton", 15)])
@@ -42,6 +47,20 @@ def test_cpu_graph_equals_launches(hand, substeps):
     b, _, sim = rollout(False, hand, substeps)
     assert sim._graph is None and sim._commands is not None
     assert touched > 0  # the throws reach the hand: contact is part of what is compared
+    assert len(a) == len(b)
+    for step_a, step_b in zip(a, b):
+        for x, y in zip(step_a, step_b):
+            assert np.array_equal(x, y)
+
+
+@pytest.mark.parametrize("hand", ["soft", "skeleton"])
+def test_cpu_substep_graphs_with_an_observer_equal_launches(hand):
+    """With an observer (warp-hand catch samples its frames so) every substep is its own CPU graph."""
+    a, touched, sim = rollout(True, hand, 15, observe=True)
+    assert sim._substep_graphs is not None and sim._commands is None and sim._graph is None
+    b, _, sim = rollout(False, hand, 15, observe=True)
+    assert sim._commands is not None and sim._substep_graphs is None
+    assert touched > 0 and len(a) == len(b) == 8 + 8 * 15  # the steps' states, then every substep's
     for step_a, step_b in zip(a, b):
         for x, y in zip(step_a, step_b):
             assert np.array_equal(x, y)

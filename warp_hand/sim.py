@@ -123,6 +123,11 @@ class Derived:
         self.touch_seen = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where touched since zeroed
 
 
+def _run_all(commands) -> None:
+    for c in commands:
+        c()
+
+
 class HandSim:
     """Steps num_envs hands and objects; ``step()`` runs ``substeps`` substeps of model.params.dt."""
 
@@ -144,6 +149,7 @@ class HandSim:
         self._graph = None
         self._recording: list | None = None
         self._commands = None  # CPU: the recorded launches of a policy step (see _replay_step)
+        self._substep_graphs = None  # CPU with an observer: a graph per substep (see _replay_step)
         self._flat: dict[int, tuple[wp.array, wp.array]] = {}  # id(array): (array, its 1-d view), see flat()
         self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
@@ -281,31 +287,41 @@ class HandSim:
             self._recording = None
 
     def _replay_step(self) -> None:
-        """The CPU path without the graph (use_graph=False, or an observer that needs every substep): every launch
-        of a policy step recorded once with its arguments packed (warp's record_cmd) and replayed, as packing the
-        arguments costs more than the kernels at a few envs. The arrays never change, so the commands stay valid;
-        substeps alternate between two recorded parities, each recorded with and without the soft integration
-        folded in (an observer needs every substep whole)."""
-        if self._commands is None:
-            soft = self.model.num_points > 0
-            a, b = self.state, self._next
-            rec = {"targets": self._record(self._targets)}
-            for pending, integrate in {(False, True), (False, not soft), (soft, not soft)}:
-                rec[pending, integrate, 0] = self._record(self.substep, a, b, pending, integrate)
-                rec[pending, integrate, 1] = self._record(self.substep, b, a, pending, integrate)
-            if soft:
-                rec["finish", 0] = self._record(self.soft_finish, b, a)
-                rec["finish", 1] = self._record(self.soft_finish, a, b)
-            self._commands = rec
-        rec = self._commands
-
-        def run(commands):
-            for c in commands:
-                c()
-
+        """The CPU path substep by substep (an observer needs every substep; use_graph=False): each group of
+        launches - the targets, one substep, the last soft integration - captured once as its own CPU graph
+        (use_graph) or recorded as commands with their arguments packed (warp's record_cmd), and replayed. The
+        arrays never change, so both stay valid; substeps alternate between two parities, each kept with and
+        without the soft integration folded in (an observer needs every substep whole)."""
+        if self.use_graph:
+            if self._substep_graphs is None:
+                wp.force_load(device=self.model.device)
+                self._substep_graphs = self._groups(self._capture)
+            rec, run = self._substep_graphs, wp.capture_launch
+        else:
+            if self._commands is None:
+                self._commands = self._groups(self._record)
+            rec, run = self._commands, _run_all
         self._policy_step(lambda: run(rec["targets"]),
                           lambda k, s0, s1, pending, integrate: run(rec[pending, integrate, k % 2]),
                           lambda s_in, s_out: run(rec["finish", 0 if s_out is self.state else 1]))
+
+    def _groups(self, grab) -> dict:
+        """_replay_step's groups of launches, each grabbed by grab(fn, *args) (_capture or _record)."""
+        soft = self.model.num_points > 0
+        a, b = self.state, self._next
+        rec = {"targets": grab(self._targets)}
+        for pending, integrate in {(False, True), (False, not soft), (soft, not soft)}:
+            rec[pending, integrate, 0] = grab(self.substep, a, b, pending, integrate)
+            rec[pending, integrate, 1] = grab(self.substep, b, a, pending, integrate)
+        if soft:
+            rec["finish", 0] = grab(self.soft_finish, b, a)
+            rec["finish", 1] = grab(self.soft_finish, a, b)
+        return rec
+
+    def _capture(self, fn, *args):
+        with wp.ScopedCapture(device=self.model.device) as cap:
+            fn(*args)
+        return cap.graph
 
     def _targets(self) -> None:
         m = self.model
