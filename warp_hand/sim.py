@@ -154,13 +154,15 @@ class HandSim:
         self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
-        (kept to benchmark the two; the trajectories are bitwise equal)."""
+        (kept to benchmark the two; the trajectories are bitwise equal). Like object_lanes and substeps, set it
+        before the first step(): the graph (or the CPU's recorded commands) keeps the value it was made with."""
         self.object_lanes = object_lanes(os.environ.get("WARP_HAND_OBJECT_LANES", str(OBJECT_LANES)))
         """Threads that share one env's object solve (kernels.object_body): a power of two up to 1024; the CPU
         runs one (unless wp.config.enable_cpu_blocks)."""
         self.observer = None
         """None or a callable(state) run after every substep with the new state, e.g. to sample frames of
-        an animation (warp_hand.catching). While it is set, step() does not use the CUDA graph."""
+        an animation (warp_hand.catching). While it is set, step() does not use the policy step's graph: on CUDA
+        it launches kernel by kernel, on the CPU it replays one graph a substep (see _replay_step)."""
 
     # --- one substep, kernel by kernel --------------------------------------------------------
     def _launch(self, name, kernel, dim, inputs, outputs, block_dim: int | None = None):
