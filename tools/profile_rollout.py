@@ -6,7 +6,7 @@
 Builds the proactive learner exactly as `warp-hand train proactive` does (train.run's make_env and Runner),
 then runs rsl-rl's rollout loop by hand for --iterations iterations: first untimed (every phase launched
 back to back, as in training), then with the device synchronized around each phase to attribute the time:
-the policy's act(), the environment step split into the physics (HandSim.step, the CUDA graph), the rest of
+the policy's act(), the environment step split into the physics (HandSim.step, the policy step's graph), the rest of
 the step (actions, rewards, finiteness check, resets, observations, extras), rsl-rl's NaN check, storage,
 logging, and the PPO update. The first iteration compiles and captures, so it is left out of both.
 Then two policy steps with every kernel timed (kernels.bench.profile_kernels), the brain acting, and how many
