@@ -77,11 +77,24 @@ def make_throws(n: int, seed: int, shape: str | None = None, start=None, speed: 
     return [Throw(int(shapes[i]), starts[i], draw.target.numpy()[i].copy(), float(speed)) for i in range(n)]
 
 
+def host_reader(a):
+    """A function that gives warp array a's contents on the host: on the CPU one view, made once, that shares a's
+    memory (a numpy() call costs about 10 µs, and the recorder reads three arrays every substep); elsewhere a
+    copy each call."""
+    if a.device.is_cpu:
+        view = a.numpy()
+        return lambda: view
+    return a.numpy
+
+
 class Recorder:
     """Samples frames of the first `record` envs of a TimingEnv while it steps (a HandSim observer)."""
 
     def __init__(self, env: TimingEnv, record: int, fps: float):
         self.env, self.record, self.fps = env, record, fps
+        d = env.sim.derived
+        self._pen, self._soft_count, self._touch_count = (host_reader(a) for a in (d.contact_pen, d.soft_count,
+                                                                                   d.touch_count))
         self.ms = 0  # simulated time [ms] of the state last seen
         self.next_frame = 0
         self.frames: dict[str, list] = {k: [] for k in ("t", "q", "wrist_pos", "wrist_rot", "arm_q", "obj_pos",
@@ -103,11 +116,10 @@ class Recorder:
     def __call__(self, state) -> None:  # after each substep
         self.ms += 1
         self._tick_sub += 1
-        d = self.env.sim.derived
-        touching = (d.contact_pen.numpy() > 0).any(axis=1) | (d.soft_count.numpy() > 0)
+        touching = (self._pen() > 0).any(axis=1) | (self._soft_count() > 0)
         new = touching & (self.first_contact_ms < 0) & self.active
         self.first_contact_ms[new] = self.ms
-        self.contact_ms += (d.touch_count.numpy()[:, :2].sum(1) > 0) & self.active
+        self.contact_ms += (self._touch_count()[:, :2].sum(1) > 0) & self.active
         if self.frame_due():
             self.sample(state)
 
