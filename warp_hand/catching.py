@@ -169,7 +169,7 @@ def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "sof
     arm_q = [env.reactive_env.q.cpu().numpy().copy()]  # per tick, NaN once an env's episode has ended
     wall0, ms0 = time.perf_counter(), 0
     for tick in range(env.max_episode_length):
-        if tick == 1:  # the real-time factor leaves out the first tick (recording the CPU launches, the
+        if tick == 1:  # the real-time factor leaves out the first tick (capturing the CPU graphs, the
             wall0, ms0 = time.perf_counter(), rec.ms  # policies' first TorchScript calls): a one-off cost
         with torch.no_grad():
             actions = meta(obs)
