@@ -64,3 +64,19 @@ def test_cpu_substep_graphs_with_an_observer_equal_launches(hand):
     for step_a, step_b in zip(a, b):
         for x, y in zip(step_a, step_b):
             assert np.array_equal(x, y)
+
+
+def test_a_changed_substep_count_is_captured_again():
+    """substeps set after the first step: the graph is made again (it keeps the count it was captured with)."""
+    runs = []
+    for use_graph in (True, False):
+        model = HandBuilder("soft").finalize(2, "cpu")
+        rng = np.random.default_rng(3)
+        sim = HandSim(model, substeps=10, use_graph=use_graph)
+        for substeps in (10, 10, 5, 5, 7):
+            sim.substeps = substeps
+            sim.control.q_target.assign(random_targets(model, rng))
+            sim.step()
+        runs.append([a.numpy().copy() for a in (sim.state.q, sim.state.qd, sim.state.soft_pos)])
+    for x, y in zip(*runs):
+        assert np.array_equal(x, y)

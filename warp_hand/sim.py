@@ -150,12 +150,13 @@ class HandSim:
         self._recording: list | None = None
         self._commands = None  # CPU: the recorded launches of a policy step (see _replay_step)
         self._substep_graphs = None  # CPU with an observer: a graph per substep (see _replay_step)
+        self._baked = None  # the settings they were made with (see step)
         self._flat: dict[int, tuple[wp.array, wp.array]] = {}  # id(array): (array, its 1-d view), see flat()
         self.soft_bits_walk = 0 if os.environ.get("WARP_HAND_SOFT_WALK") == "all" else 1
         """1: the object's solve visits only the touching soft points (kernels.soft's bits); 0
         (WARP_HAND_SOFT_WALK=all): it reads every point's depth in an env with any contact, as before 2026-12-15
-        (kept to benchmark the two; the trajectories are bitwise equal). Like object_lanes and substeps, set it
-        before the first step(): the graph (or the CPU's recorded commands) keeps the value it was made with."""
+        (kept to benchmark the two; the trajectories are bitwise equal). The graphs and recorded commands keep
+        it, like object_lanes, substeps and dt: step() makes them again when one of these changes."""
         self.object_lanes = object_lanes(os.environ.get("WARP_HAND_OBJECT_LANES", str(OBJECT_LANES)))
         """Threads that share one env's object solve (kernels.object_body): a power of two up to 1024; the CPU
         runs one (unless wp.config.enable_cpu_blocks)."""
@@ -353,6 +354,10 @@ class HandSim:
 
     def step(self) -> None:
         """Advance every env by substeps * dt seconds."""
+        baked = (self.substeps, self.dt, self.soft_bits_walk, self.object_lanes)
+        if baked != self._baked:  # settings the graphs and recorded commands keep: made again when they change
+            self._graph = self._commands = self._substep_graphs = None
+            self._baked = baked
         if not self.use_graph or self.observer is not None:
             if self.timers is None and not self.model.device.is_cuda:
                 self._replay_step()
