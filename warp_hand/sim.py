@@ -322,6 +322,7 @@ class HandSim:
         return rec
 
     def _capture(self, fn, *args):
+        """fn(*args)'s launches as a graph (CUDA, or Warp's CPU graph), not run; the modules loaded beforehand."""
         with wp.ScopedCapture(device=self.model.device) as cap:
             fn(*args)
         return cap.graph
@@ -366,9 +367,7 @@ class HandSim:
             return
         if self._graph is None:
             wp.force_load(device=self.model.device)
-            with wp.ScopedCapture(device=self.model.device) as cap:
-                self._policy_step()
-            self._graph = cap.graph
+            self._graph = self._capture(self._policy_step)
         wp.capture_launch(self._graph)
 
     # --- control and reset ---------------------------------------------------------------------
