@@ -11,7 +11,10 @@ first does the previous substep's soft_integrate for its point, from that subste
 soft_integrate runs once at the end of the step. soft_count counts the points that
 overlap the object in each env, so that the solve skips the points of envs with none (the loop
 over points there keeps the sum in a fixed order: deterministic on the GPU too), and soft_bits has one bit per
-touching point (32 points a word), so that the solve visits only those, in index order.
+touching point (32 points a word), so that the solve visits only those, in index order. The solve writes the
+force of those points alone, and the integration reads a point's force only where its soft_pen says it touches, so
+soft_force is never cleared; nor are the rest positions kept (HandSim.rest_positions skins them on demand): each
+was 12 bytes a point and substep written for nothing (session 34).
 """
 import warp as wp
 
@@ -29,6 +32,15 @@ def skin(b0: int, b1: int, w1: float, local0: wp.vec3, local1: wp.vec3, body_pos
          body_rot: wp.array(dtype=wp.quat)):
     """Linear blend of a point's positions on its two bones (flat (env, bone) indices)."""
     return bone_point(b0, local0, body_pos, body_rot) * (1.0 - w1) + bone_point(b1, local1, body_pos, body_rot) * w1
+
+
+@wp.func
+def push(pen: float, soft_force: wp.array(dtype=wp.vec3), t: int):
+    """Point t's force on the object: the object solve writes it only for the points that touch (soft_pen > 0,
+    their bits in soft_bits), so elsewhere it is stale and read as zero; nothing clears it."""
+    if pen > 0.0:
+        return soft_force[t]
+    return wp.vec3()
 
 
 @wp.func
@@ -70,14 +82,13 @@ def soft_predict(
     soft_prev_pos_in: wp.array(dtype=wp.vec3),
     obj_pos_in: wp.array(dtype=wp.vec3),
     obj_rot_in: wp.array(dtype=wp.quat),
+    soft_force_in: wp.array(dtype=wp.vec3),
     # out, flat as above; soft_bits (env, word) at env * num_words + word
     soft_pos_out: wp.array(dtype=wp.vec3),
     soft_vel_out: wp.array(dtype=wp.vec3),
-    soft_rest_out: wp.array(dtype=wp.vec3),
     soft_vpred_out: wp.array(dtype=wp.vec3),
     soft_normal_out: wp.array(dtype=wp.vec3),
     soft_pen_out: wp.array(dtype=float),
-    soft_force_out: wp.array(dtype=wp.vec3),
     soft_count_out: wp.array(dtype=int),
     soft_bits_out: wp.array(dtype=wp.uint32),
 ):
@@ -102,13 +113,12 @@ def soft_predict(
     m_eff = point_mass + h * kd + h * h * kp
     x = soft_pos_in[t]
     v = soft_vel_in[t]
-    if pending != 0:  # the previous substep's soft_integrate, folded in here
-        x, v = integrate_point(soft_prev_pos_in[t], soft_vpred_out[t], soft_force_out[t], h, m_eff)
+    if pending != 0:  # the previous substep's soft_integrate, folded in here (its soft_pen before it is rewritten)
+        x, v = integrate_point(soft_prev_pos_in[t], soft_vpred_out[t], push(soft_pen_out[t], soft_force_in, t), h,
+                               m_eff)
         soft_pos_out[t] = x
         soft_vel_out[t] = v
-    soft_rest_out[t] = xr
     soft_vpred_out[t] = (v * point_mass + (xr - x) * (h * kp) + vr * (h * kd) + gravity * (h * point_mass)) / m_eff
-    soft_force_out[t] = wp.vec3()
     rel = x - obj_pos_in[e]
     reach = shape_bound(obj_shape[e], obj_size[e]) + point_radius + 0.001  # 1 mm beyond any contact
     if wp.dot(rel, rel) > reach * reach:  # far from the object: no contact, skip the shape's distance
@@ -132,15 +142,16 @@ def soft_integrate(
     h: float,
     soft_pos_in: wp.array(dtype=wp.vec3),
     soft_vpred_in: wp.array(dtype=wp.vec3),
+    soft_pen_in: wp.array(dtype=float),
     soft_force_in: wp.array(dtype=wp.vec3),
     soft_pos_out: wp.array(dtype=wp.vec3),
     soft_vel_out: wp.array(dtype=wp.vec3),
 ):
-    """Over flat (env, point) views, as soft_predict. soft_force_in: force of each point on the object [N] (zero
-    where no contact)."""
+    """Over flat (env, point) views, as soft_predict. soft_force_in: force of each point on the object [N], read
+    only where soft_pen_in > 0 (see push)."""
     t = wp.tid()
     m_eff = point_mass + h * kd + h * h * kp
-    x, v = integrate_point(soft_pos_in[t], soft_vpred_in[t], soft_force_in[t], h, m_eff)
+    x, v = integrate_point(soft_pos_in[t], soft_vpred_in[t], push(soft_pen_in[t], soft_force_in, t), h, m_eff)
     soft_pos_out[t] = x
     soft_vel_out[t] = v
 

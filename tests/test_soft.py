@@ -66,24 +66,36 @@ def test_a_cube_slides_off_the_thesis_palm_at_10_degrees_and_stays_on_the_heel_l
 
 
 def test_rest_positions_follow_the_bones_by_linear_blend_skinning():
-    """Two envs in two poses: each env's points on its own bones (soft_predict indexes flat (env, point) views)."""
+    """Two envs in two poses: each env's points on its own bones (the soft kernels index flat (env, point) views),
+    and soft_predict pulls them toward those rest positions."""
     model = HandBuilder("soft").finalize(2, "cpu")
-    sim = HandSim(model, substeps=1)  # the rest positions are skinned from the state at the step's start
+    sim = HandSim(model, substeps=1)
     spec, soft = model.spec, model.soft
     q = np.zeros((2, model.num_links))
     q[0, spec.link_index("IndexMCP.x")] = math.radians(60)
     q[0, spec.link_index("TMC.x")] = math.radians(30)
     q[1, spec.link_index("MiddleMCP.x")] = math.radians(45)
     reset_all(sim, q, [0, 0, 0], [0, 0, 0, 1.0], FAR_AWAY, [0, 0, 0])
-    sim.step()
+    rest = sim.rest_positions()
     refs = []
     for e in range(2):
         pos, rot = host_fk(spec, q[e])
         R = np.stack([quat_to_matrix(r) for r in rot])
         refs.append(sum(soft.weights[:, j, None] * (pos[soft.bones[:, j]] + np.einsum(
             "pij,pj->pi", R[soft.bones[:, j]], soft.local[:, j])) for j in range(2)))
-        assert np.abs(sim.derived.soft_rest.numpy()[e] - refs[e]).max() < 1e-5, e
+        assert np.abs(rest[e] - refs[e]).max() < 1e-5, e
     assert np.abs(refs[0] - refs[1]).max() > 0.01  # the two poses differ, so a mixed-up env would show
+    # soft_predict skins the same rest positions: points displaced from them by 1 cm move back toward them, each
+    # env toward its own (toward the other env's pose they would move by about half their distance)
+    disp = np.zeros_like(rest)
+    disp[..., 2] = 0.01
+    sim.state.soft_pos.assign((rest + disp).astype(np.float32))
+    sim.step()
+    moved = sim.state.soft_pos.numpy() - (rest + disp)
+    pulled = -(moved * disp).sum(-1) / 0.01 ** 2  # the step's share of the way back, point by point
+    assert (pulled > 0.0).all()
+    off = np.linalg.norm(moved - np.einsum("ep,epi->epi", pulled, -disp), axis=-1)  # motion not straight back
+    assert off.max() < 0.2 * 0.01, off.max()
     ref = refs[0]
     # the lumbricale curves: its distal end moved with the flexed phalanx, its attachment end did not
     k = soft.names.index("lumbricale_index")
@@ -160,7 +172,7 @@ def test_press_settles_where_the_springs_predict_and_deforms_locally():
     assert depth == pytest.approx(pred_depth, rel=0.15), (depth, pred_depth)
     assert abs(tilt - pred_tilt) < 1.0
     # force balance on the points: springs + their weight = the load the cube puts on them
-    x, rest = sim.state.soft_pos.numpy()[0], sim.derived.soft_rest.numpy()[0]
+    x, rest = sim.state.soft_pos.numpy()[0], sim.rest_positions()[0]
     weight = model.num_points * model.params.point_mass * np.array(model.params.gravity)
     assert np.allclose((kp * (rest - x)).sum(0) + weight, n * load, atol=0.02)
     # local: points more than 3 cm from the pressed face stay within 0.1 mm of where they had settled

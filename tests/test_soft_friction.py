@@ -62,7 +62,7 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
     still = zeros()
     points = [wp.clone(anchors), zeros()]
     point_vel = [zeros(), zeros()]
-    rest, vpred, normal, force = zeros(), zeros(), zeros(), zeros()
+    vpred, normal, force = zeros(), zeros(), zeros()
     pen = zeros(float)
     count = wp.zeros(1, dtype=int, device=dev)
     bits = wp.zeros((1, 1), dtype=wp.uint32, device=dev)
@@ -90,9 +90,8 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
         wp.launch(soft_predict, n, device=dev,  # n anchors as bones, one point on each, flat views (HandSim.flat)
                   inputs=[n, n, 1, bone, bone, no_weight, local, local, p.point_radius, p.point_mass, p.soft_kp,
                           p.soft_kd, g, h, model.obj_shape, model.obj_size, f(anchors), f(anchor_rot), f(anchors),
-                          f(still), f(still), f(points[a]), f(point_vel[a]), 0, f(points[b]), pos[a], rot[a]],
-                  outputs=[f(points[a]), f(point_vel[a]), f(rest), f(vpred), f(normal), f(pen), f(force), count,
-                           f(bits)])
+                          f(still), f(still), f(points[a]), f(point_vel[a]), 0, f(points[b]), pos[a], rot[a], f(force)],
+                  outputs=[f(points[a]), f(point_vel[a]), f(vpred), f(normal), f(pen), count, f(bits)])
         wp.launch_tiled(object_step, dim=[1], block_dim=1, device=dev,
                   inputs=[0, model.obj_mass, model.obj_inertia, g, p.contact_stiffness, p.contact_damping,
                           p.friction, p.tangential_damping, n, p.soft_m_eff, h, pos[a], rot[a], vel[a], omega[a],
@@ -100,11 +99,12 @@ def on_soft_points(theta_deg: float, settle_s: float, ramp_s: float, hold_s: flo
                           push],
                   outputs=[no_bone_v, force, pos[b], rot[b], vel[b], omega[b]])
         wp.launch(soft_integrate, n, device=dev,
-                  inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, f(points[a]), f(vpred), f(force)],
+                  inputs=[p.point_mass, p.soft_kp, p.soft_kd, h, f(points[a]), f(vpred), f(pen), f(force)],
                   outputs=[f(points[b]), f(point_vel[b])])
         if k >= settle + ramp:
             tilt = max(tilt, 2.0 * math.acos(min(1.0, abs(float(rot[b].numpy()[0][3])))))
-    f, nrm = force.numpy()[0], normal.numpy()[0]
+    f = np.where(pen.numpy()[0][:, None] > 0.0, force.numpy()[0], 0.0)  # the solve writes the touching points'
+    nrm = normal.numpy()[0]
     fn = (f * nrm).sum(axis=1)
     ft = np.linalg.norm(f - nrm * fn[:, None], axis=1)
     last = total % 2

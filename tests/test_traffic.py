@@ -16,5 +16,5 @@ def test_the_soft_layer_dominates_the_soft_substep():
     t = substep_traffic(soft=True, num_envs=2)
     total = sum(r["read"] + r["write"] for r in t.values())
     soft = sum(t[k]["read"] + t[k]["write"] for k in ("soft_predict", "soft_integrate"))
-    # 1,424 points: positions, velocities, rest, predicted velocity, normal, depth, force (vec3/float, 4 B)
+    # 1,424 points: positions, velocities, predicted velocity, normal, depth, force (vec3/float, 4 B)
     assert soft > 0.6 * total and total > 1424 * 3 * 4 * 8

@@ -111,11 +111,10 @@ class Derived:
         self.contact_bone_vel = wp.zeros((n, nb), dtype=wp.vec3, device=d)
         self.contact_force = wp.zeros((n, nb), dtype=wp.vec3, device=d)  # on the object [N]
         npt = model.num_points
-        self.soft_rest = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # skinned rest positions [m]
         self.soft_vpred = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # velocity without contact [m/s]
         self.soft_normal = wp.zeros((n, npt), dtype=wp.vec3, device=d)
         self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
-        self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # of the point on the object [N]
+        self.soft_force = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # on the object [N], where soft_pen > 0
         self.soft_count = wp.zeros(n, dtype=int, device=d)  # points touching the object this substep
         self.soft_bits = wp.zeros((n, (npt + 31) // 32), dtype=wp.uint32, device=d)  # one bit per touching point
         self.touch = wp.zeros((n, model.num_sensors), dtype=float, device=d)  # 1 where a sensor touches the object
@@ -227,9 +226,9 @@ class HandSim:
                                  m.point_weight1, m.point_local0, m.point_local1, p.point_radius, p.point_mass,
                                  p.soft_kp, p.soft_kd, m.gravity, h, m.obj_shape, m.obj_size, f(d.body_pos),
                                  f(d.body_rot), f(d.body_com), f(d.body_vel), f(d.body_omega), f(s0.soft_pos),
-                                 f(s0.soft_vel), int(pending), f(s1.soft_pos), s0.obj_pos, s0.obj_rot],
-                         outputs=[f(s0.soft_pos), f(s0.soft_vel), f(d.soft_rest), f(d.soft_vpred), f(d.soft_normal),
-                                  f(d.soft_pen), f(d.soft_force), d.soft_count, f(d.soft_bits)])
+                                 f(s0.soft_vel), int(pending), f(s1.soft_pos), s0.obj_pos, s0.obj_rot, f(d.soft_force)],
+                         outputs=[f(s0.soft_pos), f(s0.soft_vel), f(d.soft_vpred), f(d.soft_normal),
+                                  f(d.soft_pen), d.soft_count, f(d.soft_bits)])
         self.object_solve(s0, s1)
         if m.num_points and integrate:
             self.soft_finish(s0, s1)
@@ -264,7 +263,7 @@ class HandSim:
         f = self.flat
         self._launch("soft_integrate", soft_integrate, m.num_envs * m.num_points,
                      inputs=[p.point_mass, p.soft_kp, p.soft_kd, self.dt, f(s0.soft_pos), f(d.soft_vpred),
-                             f(d.soft_force)],
+                             f(d.soft_pen), f(d.soft_force)],
                      outputs=[f(s1.soft_pos), f(s1.soft_vel)])
 
     def flat(self, a: wp.array) -> wp.array:
@@ -399,6 +398,21 @@ class HandSim:
                          outputs=[f(s.soft_pos), f(s.soft_vel)])
 
     # --- host-side diagnostics (not for the hot path) --------------------------------------------
+    def rest_positions(self, kinematics: bool = True) -> np.ndarray:
+        """(env, point, 3) rest positions [m] the soft points are pulled toward: skinned on the bones of the
+        current state (soft_reset's skinning into scratch arrays; soft_predict skins them anew every substep
+        and keeps none). kinematics=False: the bones of self.derived as they stand."""
+        m, d = self.model, self.derived
+        if kinematics:
+            self.kinematics(self.state)
+        rest, scratch = wp.empty_like(self.state.soft_pos), wp.empty_like(self.state.soft_vel)
+        wp.launch(soft_reset, dim=m.num_envs * m.num_points,
+                  inputs=[m.num_points, m.num_bones, wp.ones(m.num_envs, dtype=int, device=m.device),
+                          m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
+                          self.flat(d.body_pos), self.flat(d.body_rot)],
+                  outputs=[rest.flatten(), scratch.flatten()], device=m.device)
+        return rest.numpy()
+
     def energy(self) -> np.ndarray:
         """Kinetic + gravitational potential energy [J] of the moving bones and the object, (env,)."""
         self.kinematics(self.state)
@@ -423,14 +437,6 @@ class HandSim:
         if m.num_points:
             pm = m.params.point_mass
             x, v = s.soft_pos.numpy(), s.soft_vel.numpy()
-            # spring energy toward the rest positions skinned on the bones of this state (soft_reset's skinning
-            # into scratch arrays; derived.soft_rest holds the last substep's, stale in an env reset since)
-            rest, scratch = wp.empty_like(s.soft_pos), wp.empty_like(s.soft_vel)
-            wp.launch(soft_reset, dim=m.num_envs * m.num_points,
-                      inputs=[m.num_points, m.num_bones, wp.ones(m.num_envs, dtype=int, device=m.device),
-                              m.point_bone0, m.point_bone1, m.point_weight1, m.point_local0, m.point_local1,
-                              self.flat(d.body_pos), self.flat(d.body_rot)],
-                      outputs=[rest.flatten(), scratch.flatten()], device=m.device)
             e_hand += (0.5 * pm * (v**2).sum(-1) - pm * (x @ g)).sum(-1)
-            e_hand += 0.5 * m.params.soft_kp * ((x - rest.numpy()) ** 2).sum(-1).sum(-1)
+            e_hand += 0.5 * m.params.soft_kp * ((x - self.rest_positions(kinematics=False)) ** 2).sum(-1).sum(-1)
         return e_hand + e_obj
