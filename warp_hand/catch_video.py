@@ -48,20 +48,75 @@ class ArmActors:
             mesh.points = P[j] + local @ quat_to_matrix(Q[j]).T
 
 
-def camera_for(frames: dict, env: int, arm: ArmSpec, palm: np.ndarray):
-    """(position, focal point, view up): looks at the shoulder, the hand and the last 60 cm of the object's
-    approach from the character's front right, above."""
-    pts = [arm.shoulder_pos, *frames["wrist_pos"][:, env]]
+VIEW_ANGLE = 30.0
+"""The camera's vertical view angle [deg] (VTK's default, which render_catch keeps)."""
+WINDOW = (960, 720)
+"""render_catch's picture [px]."""
+ASPECT = WINDOW[0] / WINDOW[1]
+FIT = {"left": 0.85, "right": 0.68, "bottom": 0.85, "top": 0.72}
+"""Where the framed points may lie, as fractions of the half width / half height from the centre of the picture:
+the right side keeps clear of the soft layer's colour bar (from 0.88 of the width), the top of the caption."""
+DIRECTION = np.array([-0.55, 0.35, 1.0]) / np.linalg.norm([-0.55, 0.35, 1.0])
+"""From the camera's focal point towards it: the character's front right (it faces +z, its right is -x), above."""
+
+
+def framed_points(frames: dict, env: int, arm: ArmSpec, spec, every: int = 4) -> np.ndarray:
+    """What a catch's video must show (n, 3): the shoulder and elbow, every bone of the hand and the last 60 cm of
+    the object's approach to the palm (where the hand ends the catch), from every few frames and the last."""
+    T = len(frames["t"])
+    steps = sorted(set(range(0, T, every)) | {T - 1})
+    palm = frames["wrist_pos"][-1, env]
+    pts = [arm.shoulder_pos[None]]
+    for f in steps:
+        pts.append(arm.joint_frames(frames["arm_q"][f, env])[0])
+        pts.append(bone_world(spec, frames["q"][f, env], frames["wrist_pos"][f, env], frames["wrist_rot"][f, env])[0])
     obj = frames["obj_pos"][:, env]
     near = np.linalg.norm(obj - palm, axis=1) < 0.6
-    pts += list(obj[near]) if near.any() else [obj[-1]]
-    pts = np.array(pts)
-    lo, hi = pts.min(0), pts.max(0)
-    centre = 0.5 * (lo + hi) / 2 + 0.5 * palm  # the hand nearer the middle of the picture
-    radius = max(float(np.linalg.norm(hi - lo)) / 2, 0.35)
-    direction = np.array([-0.55, 0.35, 1.0])
-    direction /= np.linalg.norm(direction)
-    return (centre + direction * radius * 2.6).tolist(), centre.tolist(), [0.0, 1.0, 0.0]
+    pts.append(obj[near] if near.any() else obj[-1:])
+    return np.concatenate(pts)
+
+
+def camera_basis(direction: np.ndarray, up=(0.0, 1.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
+    """The picture's right and up axes in the world for a camera looking along -direction."""
+    right = np.cross(np.asarray(up, dtype=float), direction)
+    right /= np.linalg.norm(right)
+    return right, np.cross(direction, right)
+
+
+def picture_coords(camera, points: np.ndarray, aspect: float = ASPECT, view_angle: float = VIEW_ANGLE):
+    """Where points (n, 3) land in the picture of camera (position, focal point, view up): (n, 2) from -1 to 1
+    across its width and height (perspective, as VTK draws it), with their depth in front of the camera."""
+    pos, focal, up = (np.asarray(v, dtype=float) for v in camera)
+    direction = (pos - focal) / np.linalg.norm(pos - focal)
+    right, up = camera_basis(direction, up)
+    rel = points - pos
+    depth = -rel @ direction
+    t = np.tan(np.radians(view_angle) / 2)
+    return np.stack([rel @ right / (depth * t * aspect), rel @ up / (depth * t)], 1), depth
+
+
+def camera_for(frames: dict, env: int, arm: ArmSpec, spec, margin: float = 0.04):
+    """(position, focal point, view up): looks from DIRECTION at framed_points, from just far enough that all of
+    them, grown by margin [m] (the bones' and the object's thickness), lie inside FIT, and centred in it (the focal
+    point moved across the view until the points' extent in the picture sits in the middle of FIT's)."""
+    pts = framed_points(frames, env, arm, spec)
+    right, up = camera_basis(DIRECTION)
+    t = np.tan(np.radians(VIEW_ANGLE) / 2)
+    centre = 0.5 * (pts.min(0) + pts.max(0))
+    for _ in range(4):
+        rel = pts - centre
+        x, y, z = rel @ right, rel @ up, rel @ DIRECTION  # z: towards the camera
+        # a point at (x, y, z) is inside when |x| + margin <= fit * t * aspect * (distance - z - margin), likewise y
+        need = [z + margin + (np.maximum(x, 0) + margin) / (FIT["right"] * t * ASPECT),
+                z + margin + (np.maximum(-x, 0) + margin) / (FIT["left"] * t * ASPECT),
+                z + margin + (np.maximum(y, 0) + margin) / (FIT["top"] * t),
+                z + margin + (np.maximum(-y, 0) + margin) / (FIT["bottom"] * t)]
+        distance = max(float(np.max(need)), 0.5)
+        px, py = x / ((distance - z) * t * ASPECT), y / ((distance - z) * t)  # where they land, -1 to 1
+        dx = 0.5 * (px.min() + px.max()) - 0.5 * (FIT["right"] - FIT["left"])
+        dy = 0.5 * (py.min() + py.max()) - 0.5 * (FIT["top"] - FIT["bottom"])
+        centre = centre + right * (dx * distance * t * ASPECT) + up * (dy * distance * t)
+    return (centre + DIRECTION * distance).tolist(), centre.tolist(), [0.0, 1.0, 0.0]
 
 
 def render_catch(path: str, frames: dict, env: int, sim, fps: float, view: str = "skin", title: str = "",
@@ -71,13 +126,13 @@ def render_catch(path: str, frames: dict, env: int, sim, fps: float, view: str =
     pv = _pv()
     spec = sim.model.spec
     arm = ArmSpec.load()
-    p = pv.Plotter(off_screen=True, window_size=(960, 720))
+    p = pv.Plotter(off_screen=True, window_size=WINDOW)
     p.set_background("white")
     scene = HandScene(sim, p, env=env, skin=(view == "skin"), points=False, solid_skin=True)
     arm_actors = ArmActors(p, arm)
     T = len(frames["t"])
-    palm = frames["wrist_pos"][-1, env]
-    p.camera_position = camera_for(frames, env, arm, palm)
+    p.camera_position = camera_for(frames, env, arm, spec)
+    p.camera.view_angle = VIEW_ANGLE
     label = p.add_text(" ", position=(12, 660), font_size=11, color="black")  # pixels: a vtkTextActor
     if str(path).endswith(".gif"):
         p.open_gif(str(path), fps=fps)
