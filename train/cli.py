@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 from warp_hand.asset_files import HAND_KINDS
+from warp_hand.module_doc import module_doc
 
 from .config import LEARNERS
 
 
 def add_parser(sub) -> None:
     t = sub.add_parser("train", help="train a brain with PPO (writes TensorBoard logs, checkpoints, policy.pt)",
-                       description=__import__("warp_hand.train.run", fromlist=["x"]).__doc__)
+                       description=module_doc("warp_hand.train.run"))
     t.add_argument("learner", choices=LEARNERS)
     t.add_argument("--out", default=None, help="output folder (default runs/<learner>)")
     t.add_argument("--device", default="cpu", help="cpu or cuda, default cpu")

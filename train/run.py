@@ -21,12 +21,9 @@ from warp_hand.evaluation import SHAPES
 
 from .config import default_config, load_overrides
 from .curriculum import LESSONS, ShapeCurriculum
+from .policy_file import CheckpointError, load_policy, load_proactive_policy, trained_env  # noqa: F401 (their home)
 
 FORMAT_VERSION = 1
-
-
-class CheckpointError(ValueError):
-    pass
 
 
 class _TimeUp(Exception):
@@ -110,52 +107,6 @@ def _widen_actor(ckpt: dict, num_actions: int, std: float) -> dict:
     actor[out_b] = torch.cat([b, b.new_zeros(extra)])
     actor["distribution.std_param"] = torch.cat([s, s.new_full((extra,), std)])
     return {**ckpt, "actor_state_dict": actor}
-
-
-def load_policy(path: str, obs_dim: int, num_actions: int, name: str):
-    """A TorchScript policy file, checked to map (obs_dim,) to (num_actions,)."""
-    if not os.path.isfile(path):
-        raise CheckpointError(f"{name} policy {path!r} not found")
-    try:
-        policy = torch.jit.load(path, map_location="cpu")
-    except Exception as exc:
-        raise CheckpointError(f"{name} policy {path!r} cannot be loaded ({type(exc).__name__})") from None
-    policy.eval()
-    with torch.no_grad():
-        try:
-            out = policy(torch.zeros(1, obs_dim))
-        except Exception:
-            raise CheckpointError(f"{name} policy {path!r} does not take {obs_dim} observations") from None
-    if tuple(out.shape) != (1, num_actions):
-        raise CheckpointError(f"{name} policy {path!r} gives {tuple(out.shape[1:])} actions, not ({num_actions},)")
-
-    def act(obs: torch.Tensor) -> torch.Tensor:  # runs where the observations are
-        param = next(policy.parameters(), None)  # (None: a policy without weights, e.g. a fixed action)
-        if param is not None and param.device != obs.device:
-            policy.to(obs.device)
-        with torch.no_grad():
-            return policy(obs)
-
-    act.env_overrides = trained_env(path)
-    return act
-
-
-def load_proactive_policy(path: str, obs_dim: int):
-    """A proactive policy file, checked against its training env's action count (17, or 18 with
-    ProactiveConfig.thumb_x_action, from the JSON beside it)."""
-    from warp_hand.envs.proactive import num_actions
-
-    return load_policy(path, obs_dim, num_actions(trained_env(path)), "proactive")
-
-
-def trained_env(path: str) -> dict:
-    """The env overrides a policy file was trained with: the "env" of the JSON `warp-hand train` wrote beside it
-    (policy.pt -> policy.json, shipped NAME.pt -> NAME.json); {} where there is none."""
-    meta = Path(path).with_suffix(".json")
-    try:
-        return dict(json.loads(meta.read_text())["ppo"].get("env") or {})
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
 
 
 def env_config_class(learner: str):

@@ -13,9 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from .asset_files import HAND_KINDS
-from .catching import SHAPES, ThrowError, make_throws, run_catches, run_tries
+from .evaluation import SHAPES
 from .output_dir import check_out_dir, staged_output
-from .policies import PolicyError, load_brains
 
 
 class CatchError(ValueError):
@@ -77,6 +76,9 @@ def _sensor_summary(frames: dict, env: int, groups: np.ndarray) -> dict:
 
 
 def run_catch_cmd(a) -> int:
+    from .catching import make_throws, run_catches, run_tries  # torch: imported when a catch runs, not for --help
+    from .policies import load_brains
+
     throws = make_throws(a.throws, a.seed, a.shape, a.throw_from, a.speed)
     auto = a.meta == "auto"
     if auto:
@@ -198,6 +200,9 @@ def _rate(rows: list[dict]) -> dict:
 
 
 def main_catch(a, error) -> int:
+    from .catching import ThrowError
+    from .policies import PolicyError
+
     try:
         check_args(a)
         return run_catch_cmd(a)

@@ -167,7 +167,7 @@ def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str
 
 def _train_env(folder: Path, name: str) -> dict:
     """The env overrides a policy was trained with (its <name>.json from `warp-hand train`), {} if none."""
-    from .train.run import trained_env
+    from .train.policy_file import trained_env
 
     return trained_env(str(folder / f"{name}.pt"))
 
@@ -184,7 +184,7 @@ def _describe_throws(overrides: dict) -> str:
 
 
 def _policy(folder: Path, name: str, obs_dim: int, actions: int):
-    from .train.run import load_policy
+    from .train.policy_file import load_policy
 
     return load_policy(str(folder / f"{name}.pt"), obs_dim, actions, name)
 

@@ -47,7 +47,7 @@ def load_brains(folder, hand: str, proactive: str, meta: str, seed: int = 0, sta
     from .envs.proactive import ProactiveConfig, ProactiveEnv
     from .envs.reactive import ReactiveEnv
     from .model import HandBuilder
-    from .train.run import CheckpointError, load_policy, load_proactive_policy
+    from .train.policy_file import CheckpointError, load_policy, load_proactive_policy
 
     reactive_obs = ReactiveEnv.obs_size()
     proactive_obs = ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu"))
