@@ -49,8 +49,8 @@ def test_the_camera_frames_the_whole_reach(end):
     assert len(pts) > 19 * 8  # the bones of several frames, the arm's joints and the object
     cam = camera_for(frames, 0, arm, spec)
     xy = vtk_picture(cam, pts)
-    assert xy[:, 0].min() >= -FIT["left"] and xy[:, 0].max() <= FIT["right"], xy[:, 0].min(initial=0)
-    assert xy[:, 1].min() >= -FIT["bottom"] and xy[:, 1].max() <= FIT["top"]
+    assert xy[:, 0].min() >= -FIT["left"] and xy[:, 0].max() <= FIT["right"], (xy.min(0), xy.max(0))
+    assert xy[:, 1].min() >= -FIT["bottom"] and xy[:, 1].max() <= FIT["top"], (xy.min(0), xy.max(0))
     # and not from far away: the reach spans at least half of the picture's height or of its width
     span = xy.max(0) - xy.min(0)
     assert max(span[0] / (FIT["left"] + FIT["right"]), span[1] / (FIT["bottom"] + FIT["top"])) > 0.5, span

@@ -83,18 +83,6 @@ def camera_basis(direction: np.ndarray, up=(0.0, 1.0, 0.0)) -> tuple[np.ndarray,
     return right, np.cross(direction, right)
 
 
-def picture_coords(camera, points: np.ndarray, aspect: float = ASPECT, view_angle: float = VIEW_ANGLE):
-    """Where points (n, 3) land in the picture of camera (position, focal point, view up): (n, 2) from -1 to 1
-    across its width and height (perspective, as VTK draws it), with their depth in front of the camera."""
-    pos, focal, up = (np.asarray(v, dtype=float) for v in camera)
-    direction = (pos - focal) / np.linalg.norm(pos - focal)
-    right, up = camera_basis(direction, up)
-    rel = points - pos
-    depth = -rel @ direction
-    t = np.tan(np.radians(view_angle) / 2)
-    return np.stack([rel @ right / (depth * t * aspect), rel @ up / (depth * t)], 1), depth
-
-
 def camera_for(frames: dict, env: int, arm: ArmSpec, spec, margin: float = 0.04):
     """(position, focal point, view up): looks from DIRECTION at framed_points, from just far enough that all of
     them, grown by margin [m] (the bones' and the object's thickness), lie inside FIT, and centred in it (the focal
