@@ -45,7 +45,7 @@ def test_a_search_replayed_one_env_each_holds_what_it_held(tmp_path):
     assert r["replay_mismatch"] == []  # 2 envs replay what 6 envs played in the search
     assert r["held_replayed"] == r["held_by_search"] == sum(s["best_held"])
     assert r["demonstrations"] == r["held_replayed"] and r["decisions"] > 0
-    from train.run import load_proactive_policy
+    from train.policy_file import load_proactive_policy
 
     dart, dart_report = tmp_path / "dart.pt", tmp_path / "dart.json"  # 2 replays a hand-over, the second noisy
     assert tool.main([str(found), "--out", str(dart), "--epochs", "2", "--hand", "skeleton", "--noise-copies", "2",

@@ -138,7 +138,7 @@ def test_a_latched_proactive_brain_sees_the_touches_between_its_decisions():
     observes every touch since its last decision; the same throws seen by a brain without: only the touches at
     the decision instant. The shipped arm brain brings the hand to the throws; both finger brains hold the
     fingers still, so the two runs move alike."""
-    from warp_hand.train.run import load_policy
+    from warp_hand.train.policy_file import load_policy
 
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.policies import policy_file
@@ -170,7 +170,7 @@ def test_a_latched_proactive_brain_sees_the_touches_between_its_decisions():
 def test_a_start_distance_action_starts_the_proactive_brain_where_it_names():
     """proactive_start "distance": action 1 names a start distance (the window's middle + a x start_range);
     the brain starts on the first tick whose object-palm distance (observation 1) is below it, and not before."""
-    from warp_hand.train.run import load_policy
+    from warp_hand.train.policy_file import load_policy
 
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.policies import policy_file

@@ -6,7 +6,8 @@ import pytest
 import torch
 from warp_hand.train.config import default_config, load_overrides
 from warp_hand.train.curriculum import LESSONS, SLOTS, ShapeCurriculum
-from warp_hand.train.run import CheckpointError, read_checkpoint, train
+from warp_hand.train.policy_file import CheckpointError
+from warp_hand.train.run import read_checkpoint, train
 
 
 @pytest.fixture(scope="module")
@@ -148,7 +149,7 @@ def test_evaluate_plays_one_episode_per_env_and_round(trained):
     """Success per shape counts each env's first episode of a round; against an independent count of palm
     hits from the same envs and seed stepped by hand."""
     from warp_hand.train.evaluate import evaluate
-    from warp_hand.train.run import load_policy
+    from warp_hand.train.policy_file import load_policy
 
     from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
 
@@ -234,7 +235,8 @@ def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
     and bias and the initial noise, the other outputs as they were; the exported policy has 18 actions and the
     timing env runs it with its 18-action table. A checkpoint with more actions than the env's (the 18-action run
     into the Table 5.1 env) stays an error."""
-    from warp_hand.train.run import _widen_actor, load_policy
+    from warp_hand.train.policy_file import load_policy
+    from warp_hand.train.run import _widen_actor
 
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingEnv

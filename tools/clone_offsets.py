@@ -109,7 +109,7 @@ def broad_anchor(bank: dict, searched: np.ndarray, count: int, brain, anchor: fl
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.run import load_proactive_policy
+    from warp_hand.train.policy_file import load_proactive_policy
 
     from warp_hand.envs import handover_bank
 

@@ -265,7 +265,7 @@ def fold_output_bias(policy_path: str, bias, out_path: str, note: dict) -> None:
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.run import load_proactive_policy
+    from warp_hand.train.policy_file import load_proactive_policy
 
     from warp_hand.envs import handover_bank
     from warp_hand.envs.proactive import num_actions

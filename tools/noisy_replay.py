@@ -39,7 +39,7 @@ def line(groups: dict) -> str:
 
 
 def main(argv=None) -> int:
-    from warp_hand.train.run import load_proactive_policy
+    from warp_hand.train.policy_file import load_proactive_policy
 
     from warp_hand.envs import handover_bank
 

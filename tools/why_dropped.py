@@ -44,7 +44,8 @@ def main(argv=None) -> int:
     from warp_hand.train.config import default_config, load_overrides
     from warp_hand.train.curriculum import ShapeCurriculum
     from warp_hand.train.evaluate import SHAPES
-    from warp_hand.train.run import load_policy, make_env
+    from warp_hand.train.policy_file import load_policy
+    from warp_hand.train.run import make_env
 
     from warp_hand.rotations import quat_to_matrix
     from warp_hand.scenarios import PALM_CENTRE

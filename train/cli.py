@@ -34,7 +34,8 @@ def add_parser(sub) -> None:
 
 
 def run(a, error) -> int:
-    from .run import CheckpointError, train
+    from .policy_file import CheckpointError
+    from .run import train
 
     if a.num_envs < 1 or a.max_iterations < 1:
         error("--num-envs and --max-iterations must be at least 1")

@@ -13,7 +13,8 @@ from warp_hand.asset_files import HAND_KINDS
 from warp_hand.evaluation import SHAPES, arm_jitter, play_rounds
 
 from .curriculum import ShapeCurriculum
-from .run import load_policy, make_env
+from .policy_file import load_policy
+from .run import make_env
 
 SUCCESS = {"reactive": "palm_hit", "proactive": "held_at_end", "timing": "held_at_end"}
 
@@ -132,7 +133,7 @@ def main(argv=None) -> int:
 
     from warp_hand.cli import _device_ok
 
-    from .run import CheckpointError
+    from .policy_file import CheckpointError
 
     err = _device_ok(a.device)
     if err:

@@ -16,12 +16,12 @@ from pathlib import Path
 import torch
 from rsl_rl.runners import OnPolicyRunner
 
-from warp_hand.envs.settings import check_settings
+from warp_hand.envs.settings import check_settings, env_config
 from warp_hand.evaluation import SHAPES
 
 from .config import default_config, load_overrides
 from .curriculum import LESSONS, ShapeCurriculum
-from .policy_file import CheckpointError, load_policy, load_proactive_policy, trained_env  # noqa: F401 (their home)
+from .policy_file import CheckpointError, load_policy, load_proactive_policy
 
 FORMAT_VERSION = 1
 
@@ -116,12 +116,6 @@ def env_config_class(learner: str):
     from warp_hand.envs.timing import TimingConfig
 
     return {"reactive": ReactiveConfig, "proactive": ProactiveConfig, "timing": TimingConfig}[learner]
-
-
-def env_config(cls, overrides: dict | None, **given):
-    """cls(**given) with the config file's "env" overrides; unknown names, wrong types and values out of range
-    are errors (warp_hand.envs.settings)."""
-    return cls(**{**given, **check_settings(cls, overrides)})
 
 
 def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,

@@ -43,7 +43,7 @@ def catching_config(meta=None, **given) -> TimingConfig:
     """The timing environment as a catch runs it: a start outside the 16-24 cm window does not end the throw,
     and only the terms that end an episode are computed (TimingConfig's protime_ends_episode, rewards). A
     trained meta brain brings the settings its actions were trained under (its env_overrides, see
-    train.run.load_policy), e.g. proactive_start "distance"."""
+    train.policy_file.load_policy), e.g. proactive_start "distance"."""
     trained = getattr(meta, "env_overrides", None) or {}
     own = check_settings(TimingConfig, {k: v for k, v in trained.items() if k in META_SETTINGS})
     return TimingConfig(**{"protime_ends_episode": False, "rewards": False, **own, **given})

@@ -120,9 +120,9 @@ VIDEO_PAIRS = (  # (section, (brain, hand) left, (brain, hand) right); brain Non
 def _videos(a, folders: list[Path], only, video_dir: Path) -> dict[str, list[str]]:
     """Side-by-side MP4s, rendered into video_dir (_write moves them with the rest): {section: [file]}."""
     from .envs.proactive import ProactiveConfig, ProactiveEnv
+    from .envs.settings import env_config
     from .heuristics import RandomProactive
     from .side_by_side import record_episode, render_side_by_side
-    from .train.run import env_config
 
     made: dict[str, list[str]] = {}
     for sec, left, right in VIDEO_PAIRS:
@@ -174,7 +174,7 @@ def _train_env(folder: Path, name: str) -> dict:
 
 def _describe_throws(overrides: dict) -> str:
     from .envs.proactive import ProactiveConfig
-    from .train.run import env_config
+    from .envs.settings import env_config
 
     c = env_config(ProactiveConfig, overrides)
     if c.handover_bank:  # a brain trained on recorded hand-overs: its bank's throws (warp_hand.envs.handover_bank)
@@ -192,9 +192,9 @@ def _policy(folder: Path, name: str, obs_dim: int, actions: int):
 def _run_one(kind: str, opt: dict, folder: Path, a, n: int) -> dict:
     if kind == "proactive":
         from .envs.proactive import ProactiveConfig, ProactiveEnv
+        from .envs.settings import env_config
         from .evaluation import proactive_metrics
         from .heuristics import RandomProactive
-        from .train.run import env_config
 
         overrides = opt["env"]  # the trained brain's training throws (its policy.json's env overrides)
         env = ProactiveEnv(n, a.device, env_config(ProactiveConfig, overrides, hand=opt["hand"], seed=a.seed))

@@ -111,3 +111,9 @@ def check_settings(cls, overrides: dict | None) -> dict:
             raise ValueError(f"setting {name!r} must be {why}, not {value!r}")
         out[name] = value
     return out
+
+
+def env_config(cls, overrides: dict | None, **given):
+    """cls(**given) with the config file's "env" overrides; unknown names, wrong types and values out of range
+    are errors (check_settings)."""
+    return cls(**{**given, **check_settings(cls, overrides)})
