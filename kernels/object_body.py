@@ -98,48 +98,49 @@ def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
 
 
 @wp.func
-def soft_word(bits: wp.array2d(dtype=wp.uint32), e: int, wi: int, use_bits: int):
-    """Word wi of env e's touching-point bits (kernels.soft); without use_bits every point is a candidate (the
-    walk over all points, whose depth then decides, kept to measure the bits against)."""
+def touch_word(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, wi: int, use_bits: int,
+               num_points: int):
+    """Word wi of env e's touching points, bit j for point wi * 32 + j: soft_bits' word (kernels.soft sets a
+    point's bit exactly where its depth is > 0), or without use_bits the same word built from the 32 points' depths
+    (the walk over every point, kept to measure the bits against)."""
     if use_bits != 0:
         return bits[e, wi]
-    return ~wp.uint32(0)
+    word = wp.uint32(0)
+    for j in range(32):
+        i = wi * 32 + j
+        if i < num_points:
+            if pen[e, i] > 0.0:
+                word = word | (wp.uint32(1) << wp.uint32(j))
+    return word
 
 
 @wp.func
-def touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, wi: int, j: int,
-             use_bits: int, num_points: int):
-    """Soft point wi * 32 + j of env e touches the object (its bit is set and its depth > 0)."""
-    i = wi * 32 + j
-    if i >= num_points:
-        return False
-    if ((soft_word(bits, e, wi, use_bits) >> wp.uint32(j)) & wp.uint32(1)) == wp.uint32(0):
-        return False
-    return pen[e, i] > 0.0
+def nth_bit(word: wp.uint32, n: int):
+    """The position of word's n-th set bit (n = 0: the lowest); word has more than n bits set."""
+    w = word
+    for _k in range(n):
+        w = w & (w - wp.uint32(1))  # clear the lowest set bit
+    return wp.bit_count(w ^ (w - wp.uint32(1))) - 1  # the bits up to and including the lowest set one, less one
 
 
 @wp.func
-def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, i: int, lane: int,
-                  lanes: int, n_words: int, use_bits: int, num_points: int):
-    """The next soft point of env e after point i (-1: from the start) that is lane's and touches the object, in
-    index order (a fixed order: deterministic sums); -1 past the last. A lane's points: bit lane % step of a word
-    and every step-th bit after it, in every (lanes // step)-th word from word lane // step (step = min(lanes,
-    32), lanes a power of two; one lane: every point). A word with no bit set is skipped whole."""
-    step = wp.min(lanes, 32)
-    wi = lane // step
-    j = lane % step
-    if i >= 0:
-        wi = i >> 5
-        j = (i & 31) + step
+def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, rank: int, wi: int,
+                  before: int, n_words: int, use_bits: int, num_points: int):
+    """Env e's touching soft point of the given rank (0: the first in index order), searched from word wi, which
+    has `before` touching points in the words before it: (that point's word, the touching points before that word,
+    the point's index), the index -1 past the last. Lane k of a block takes ranks k, k + lanes, k + 2 lanes, ...
+    (one lane: every point in index order), so that a block's lanes work on as many distinct points at once:
+    session 25's walk gave lane k bit k of every word, and a warp then ran the contact once per word with any bit set
+    (11.3 words for 86 points on average in training, session 35) where this takes ceil(86 / 32) = 3 rounds. The
+    search itself only counts bits (a word with none is passed whole)."""
     while wi < n_words:
-        if soft_word(bits, e, wi, use_bits) != wp.uint32(0):
-            while j < 32:
-                if touching(bits, pen, e, wi, j, use_bits, num_points):
-                    return wi * 32 + j
-                j += step
-        wi += lanes // step
-        j = lane % step
-    return -1
+        word = touch_word(bits, pen, e, wi, use_bits, num_points)
+        c = wp.bit_count(word)
+        if rank < before + c:
+            return wi, before, wi * 32 + nth_bit(word, rank - before)
+        before += c
+        wi += 1
+    return wi, before, -1
 
 
 @wp.kernel
@@ -219,7 +220,8 @@ def object_step(
             g = C * wb + n * (kn * pen)
             lin += g * h
             ang += wp.cross(r, g) * h
-    i = next_touching(soft_bits_in, soft_pen_in, e, -1, lane, lanes, n_words, use_bits, num_points)
+    rank = lane
+    wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
     while i >= 0:
         n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
                                        mu, ct_max, h, soft_m_eff)
@@ -227,7 +229,9 @@ def object_step(
         g = C * wb + n * f0
         lin += g * h
         ang += wp.cross(r, g) * h
-        i = next_touching(soft_bits_in, soft_pen_in, e, i, lane, lanes, n_words, use_bits, num_points)
+        rank += lanes
+        wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, wi, before, n_words, use_bits,
+                                      num_points)
     A_sum = wp.tile_sum(wp.tile(A, preserve_type=True))
     b_sum = wp.tile_sum(wp.tile(vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]), preserve_type=True))
     sol = cholesky_solve(A_sum[0], b_sum[0], 6)
@@ -246,7 +250,8 @@ def object_step(
             force += f
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
-    i = next_touching(soft_bits_in, soft_pen_in, e, -1, lane, lanes, n_words, use_bits, num_points)
+    rank = lane
+    wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
     while i >= 0:
         n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
                                        mu, ct_max, h, soft_m_eff)
@@ -254,7 +259,9 @@ def object_step(
         force += f
         torque += wp.cross(r, f)
         soft_force_out[e, i] = f
-        i = next_touching(soft_bits_in, soft_pen_in, e, i, lane, lanes, n_words, use_bits, num_points)
+        rank += lanes
+        wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, wi, before, n_words, use_bits,
+                                      num_points)
     ft_sum = wp.tile_sum(wp.tile(vec6(force[0], force[1], force[2], torque[0], torque[1], torque[2]),
                                  preserve_type=True))
     if lane == 0:

@@ -5,6 +5,7 @@ no other, and repeat bit for bit (issue 8). The CPU runs the lanes as cooperativ
 import numpy as np
 import pytest
 import warp as wp
+from warp_hand.kernels.object_body import nth_bit
 
 from warp_hand.model import HandBuilder
 from warp_hand.rotations import quat_axis_angle
@@ -94,3 +95,24 @@ def test_a_bad_lane_count_is_refused_by_name(text):
     with pytest.raises(ValueError, match="WARP_HAND_OBJECT_LANES must be a power of two"):
         object_lanes(text)
     assert object_lanes("64") == 64
+
+
+@wp.kernel
+def _nth_bits(words: wp.array(dtype=wp.uint32), out: wp.array2d(dtype=int)):
+    k, n = wp.tid()
+    if n < wp.bit_count(words[k]):
+        out[k, n] = nth_bit(words[k], n)
+
+
+def test_nth_bit_finds_each_set_bit_in_order():
+    """The rank walk's bit search (next_touching) against numpy: every set bit of random words, lowest first."""
+    rng = np.random.default_rng(5)
+    words = np.concatenate([rng.integers(0, 2**32, 60, dtype=np.uint64), [0, 1, 2**31, 2**32 - 1]]).astype(np.uint32)
+    words[:20] &= rng.integers(0, 2**32, 20, dtype=np.uint64).astype(np.uint32)  # sparser words too
+    out = wp.full((len(words), 32), -1, dtype=int, device="cpu")
+    wp.launch(_nth_bits, (len(words), 32), inputs=[wp.array(words, dtype=wp.uint32, device="cpu")], outputs=[out],
+              device="cpu")
+    got = out.numpy()
+    for k, w in enumerate(words):
+        want = [j for j in range(32) if (int(w) >> j) & 1]
+        assert got[k, :len(want)].tolist() == want and (got[k, len(want):] == -1).all(), hex(w)
