@@ -131,8 +131,8 @@ def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float
     the point's index), the index -1 past the last. Lane k of a block takes ranks k, k + lanes, k + 2 lanes, ...
     (one lane: every point in index order), so that a block's lanes work on as many distinct points at once:
     session 25's walk gave lane k bit k of every word, and a warp then ran the contact once per word with any bit set
-    (11.3 words for 86 points on average in training, session 35) where this takes ceil(86 / 32) = 3 rounds. The
-    search itself only counts bits (a word with none is passed whole)."""
+    (10.9 words for 81 points on average in training, tools/touch_words.py) where this takes ceil(81 / 32) = 3
+    rounds. The search itself only counts bits (a word with none is passed whole)."""
     while wi < n_words:
         word = touch_word(bits, pen, e, wi, use_bits, num_points)
         c = wp.bit_count(word)
