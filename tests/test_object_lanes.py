@@ -76,6 +76,23 @@ def test_lanes_give_the_serial_solve(pressed, lanes):
     assert not np.array_equal(out["obj_vel"], ref["obj_vel"])  # the sums really ran in another order
 
 
+def test_lanes_walking_every_point_take_the_same_ranks(pressed):
+    """With 32 lanes, building each word from the points' depths (soft_bits_walk 0) hands every lane the same
+    touching points, in the same order, as soft_predict's bits: the same solve, bit for bit."""
+    sim = pressed
+    sim.substep(sim.state, sim._next)
+    wp.config.enable_cpu_blocks = True
+    try:
+        bits = _solve(sim, 32)
+        sim.soft_bits_walk = 0
+        walk = _solve(sim, 32)
+    finally:
+        wp.config.enable_cpu_blocks = False
+        sim.soft_bits_walk, sim.object_lanes = 1, 1
+    for k in bits:
+        assert np.array_equal(bits[k], walk[k], equal_nan=True), k
+
+
 def test_the_cpu_runs_one_lane_without_cpu_blocks():
     """wp.launch_tiled gives the CPU one lane unless enable_cpu_blocks: a setting of 32 lanes is the serial
     solve, bit for bit."""
