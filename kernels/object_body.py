@@ -183,10 +183,10 @@ def object_step(
     obj_vel_out: wp.array(dtype=wp.vec3),
     obj_omega_out: wp.array(dtype=wp.vec3),
 ):
-    """One block per env (wp.launch_tiled, dim = [num_envs]); its lanes share the env's contacts (bones
-    lane, lane + lanes, ...; soft points as next_touching strides them) and sum the 6x6 system, its right-hand side and
-    then the forces with tile reductions (a fixed order: deterministic). With one lane (the CPU) this is the
-    serial walk over bones, then soft points, in index order."""
+    """One block per env (wp.launch_tiled, dim = [num_envs]); its lanes share the env's contacts (bones lane,
+    lane + lanes, ...; the touching soft points of rank lane, lane + lanes, ..., next_touching) and sum the 6x6
+    system, its right-hand side and then the forces with tile reductions (a fixed order: deterministic). With one
+    lane (the CPU) this is the serial walk over bones, then soft points, in index order."""
     e, lane = wp.tid()
     lanes = wp.block_dim()
     m = obj_mass[e]
