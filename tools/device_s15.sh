@@ -35,7 +35,7 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt}  # the shipped soft brain's
+INIT=${INIT:-reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_cur.json}
 ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT both:train/configs/proactive_bank_path_both.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'

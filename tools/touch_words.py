@@ -12,9 +12,7 @@ import argparse
 import numpy as np
 import torch
 import warp as wp
-from profile_rollout import build
-
-INIT = "reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt"
+from profile_rollout import SHIPPED_SOFT_CONFIG, SHIPPED_SOFT_INIT, build
 
 
 def main(argv=None) -> int:
@@ -22,8 +20,8 @@ def main(argv=None) -> int:
     p.add_argument("--device", default="cpu")
     p.add_argument("--num-envs", type=int, default=64)
     p.add_argument("--decisions", type=int, default=24)
-    p.add_argument("--init", default=INIT)
-    p.add_argument("--config", default="train/configs/proactive_bank_path_cur.json")
+    p.add_argument("--init", default=SHIPPED_SOFT_INIT)
+    p.add_argument("--config", default=SHIPPED_SOFT_CONFIG)
     a = p.parse_args(argv)
     wp.config.quiet = True
     env, runner = build(a.device, a.num_envs, "soft", a.config, a.init)

@@ -13,15 +13,12 @@ import argparse
 import sys
 
 import numpy as np
-
-INIT = "reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt"
+import torch
+import warp as wp
+from profile_rollout import SHIPPED_SOFT_CONFIG, SHIPPED_SOFT_INIT, build
 
 
 def dump(path: str, num_envs: int, decisions: int, init: str, config: str) -> int:
-    import torch
-    import warp as wp
-    from profile_rollout import build
-
     wp.config.quiet = True
     torch.manual_seed(0)
     env, runner = build("cpu", num_envs, "soft", config, init)
@@ -57,8 +54,8 @@ def main(argv=None) -> int:
     p.add_argument("--compare", nargs=2, metavar=("A", "B"), help="two dumps: exit 1 unless every array is equal")
     p.add_argument("--num-envs", type=int, default=16)
     p.add_argument("--decisions", type=int, default=40)
-    p.add_argument("--init", default=INIT)
-    p.add_argument("--config", default="train/configs/proactive_bank_path_cur.json")
+    p.add_argument("--init", default=SHIPPED_SOFT_INIT)
+    p.add_argument("--config", default=SHIPPED_SOFT_CONFIG)
     a = p.parse_args(argv)
     if a.compare:
         return compare(*a.compare)
