@@ -27,6 +27,8 @@
 #            which of them any finger motion holds (GRASP_SHAPES, GRASP_CANDIDATES: session 29, whose best offsets
 #            tools/clone_offsets.py clones; GRASP_EXTRA: more flags, e.g. session 31's
 #            "--noise-copies 4 --noise-sigma 0.05", which needs 4x the envs: fewer GRASP_COUNT or GRASP_CANDIDATES)
+#   seeds    session 36: the whole pipeline with the trained timing brain (as `catch`), 2048 throws of each of $SEEDS
+#            (default 15 16 17), for the shipped soft brain and each run the train stage left on the warm machine
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -123,6 +125,17 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
         --num-envs 510 --seed 1 --hand soft --env "$HELDOUT" > "$OUT/eval_$name.json" 2> "$OUT/eval_$name.err"
       echo "eval $name: $(head -c 300 "$OUT/eval_$name.json")"
       pipeline_handover $name soft; pack
+    done ;;
+  seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
+    # shipped soft brain and each run of $ARMS that the warm machine has (pipeline_handover made its /tmp/pol_NAME)
+    mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
+    for pol in /tmp/pol_*; do
+      cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}
+      for s in ${SEEDS:-15 16 17}; do
+        timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
+          --policies "$pol" > "$OUT/seeds_${n}_s$s.json" 2> "$OUT/seeds_${n}_s$s.err"
+        echo "seeds $n $s: $(head -c 120 "$OUT/seeds_${n}_s$s.json")"
+      done; pack
     done ;;
   esac
   pack
