@@ -2,8 +2,10 @@
 every episode its fate, from the object's path in the palm frame.
 
     python tools/why_dropped.py POLICY [--hand soft] [--envs 128] [--config FILE] [--device cpu] [--seed 1]
+    python tools/why_dropped.py still ...   (no brain: every action 0, the fingers keep the reset's targets)
 
-Fates: held (an inside sensor touches at the end); never_touched (no inside sensor touched at any decision);
+Fates (and, for the never-touched, how near the palm centre the object came and whether an outside sensor
+touched): held (an inside sensor touches at the end); never_touched (no inside sensor touched at any decision);
 lost (touched, then left the 24 cm sphere); loose_at_end (touched, within 24 cm at the end, no inside touch).
 For the lost ones (and the never-touched ones that left), the side where the object left: along the palm normal
 (back out of the hand, "bounced"), towards the fingertips, towards the wrist, or sideways (thumb / little
@@ -51,7 +53,7 @@ def main(argv=None) -> int:
     from warp_hand.scenarios import PALM_CENTRE
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("policy")
+    p.add_argument("policy", help='a proactive policy file, or "still": every action 0 (the reset pose held)')
     p.add_argument("--hand", default="soft", choices=HAND_KINDS)
     p.add_argument("--envs", type=int, default=128)
     p.add_argument("--config", default=None)
@@ -62,7 +64,11 @@ def main(argv=None) -> int:
     cfg = load_overrides(default_config("proactive"), a.config)
     env = make_env("proactive", a.envs, a.device, a.seed, a.hand, ShapeCurriculum(starts=(0, 0, 0), lesson=3), {},
                    cfg.env)
-    act = load_policy(a.policy, env.obs_dim, env.num_actions, "proactive")
+    if a.policy == "still":  # the fingers held where the reset put them: what the hand-over alone does
+        def act(obs):
+            return torch.zeros(obs.shape[0], env.num_actions, device=obs.device)
+    else:
+        act = load_policy(a.policy, env.obs_dim, env.num_actions, "proactive")
     env.auto_reset = False
     obs = env.reset()["policy"]
     n = a.envs
@@ -72,6 +78,8 @@ def main(argv=None) -> int:
     fate = np.array([""] * n, dtype=object)
     side = np.array([""] * n, dtype=object)
     lost_at = np.full(n, -1)
+    closest = np.full(n, np.inf)  # the object's closest approach to the palm centre [m]
+    outside = np.zeros(n, bool)  # an outside sensor (the back of the hand) touched
     rots = [quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()]
     up = np.array([R[1, 2] for R in rots])  # palm normal's world up
     fingers_up = np.array([R[1, 1] for R in rots])
@@ -84,9 +92,12 @@ def main(argv=None) -> int:
         step += 1
         s = env.sim.state
         wpos, wrot, opos = s.wrist_pos.numpy(), s.wrist_rot.numpy(), s.obj_pos.numpy()
-        inside = env.sim.derived.touch_count.numpy()[:, :2].sum(1) > 0
+        counts = env.sim.derived.touch_count.numpy()
+        inside = counts[:, :2].sum(1) > 0
         rel = np.stack([quat_to_matrix(wrot[e]).T @ (opos[e] - wpos[e]) - PALM_CENTRE for e in range(n)])
         live = ~ended
+        closest[live] = np.minimum(closest[live], np.linalg.norm(rel[live], axis=1))
+        outside |= live & (counts[:, 2] > 0)
         new_touch = live & inside & ~touched
         first_touch[new_touch] = step
         touched |= live & inside
@@ -131,7 +142,13 @@ def main(argv=None) -> int:
     for f in ("lost", "never_touched"):
         key = "lost_exit" if f == "lost" else "never_touched_exit"
         res[key] = {sd or "did not leave": float((side[fate == f] == sd).mean()) for sd in sorted(set(side[fate == f]))}
-    print(json.dumps(res, indent=1))
+    nt = fate == "never_touched"  # how near the palm those came: the hand-over's aim, not the fingers'
+    res["never_touched_closest_cm_quartiles"] = [float(x) for x in np.percentile(100 * closest[nt], [25, 50, 75])] \
+        if nt.any() else None
+    res["never_touched_outside_touch"] = float(outside[nt].mean()) if nt.any() else None
+    res["touched_closest_cm_median"] = float(np.median(100 * closest[~nt])) if (~nt).any() else None
+    res["fate_by_env"] = [str(f) for f in fate]  # env order = the bank's order with "in_order": runs line up
+    print(json.dumps({k: v for k, v in res.items() if k != "fate_by_env"}, indent=1))
     if a.json:
         write_text_atomic(a.json, json.dumps(res, indent=1))  # through a rename: never half a file
     return 0
