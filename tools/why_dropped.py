@@ -42,6 +42,13 @@ def exit_side(p: np.ndarray) -> str:
     return "sideways"
 
 
+def segment_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(n,) distance from the origin to each segment a[i] -> b[i] (n, 3)."""
+    d = b - a
+    t = np.clip(-(a * d).sum(1) / np.maximum((d * d).sum(1), 1e-12), 0.0, 1.0)
+    return np.linalg.norm(a + t[:, None] * d, axis=1)
+
+
 def main(argv=None) -> int:
     from warp_hand.train.config import default_config, load_overrides
     from warp_hand.train.curriculum import ShapeCurriculum
@@ -78,25 +85,30 @@ def main(argv=None) -> int:
     fate = np.array([""] * n, dtype=object)
     side = np.array([""] * n, dtype=object)
     lost_at = np.full(n, -1)
-    closest = np.full(n, np.inf)  # the object's closest approach to the palm centre [m]
+    closest = np.full(n, np.inf)  # the object's closest approach to the palm centre [m], along the straight
+    # segments between decisions (an object at 5 m/s moves 20 cm a decision: the samples alone miss the approach)
     outside = np.zeros(n, bool)  # an outside sensor (the back of the hand) touched
     rots = [quat_to_matrix(q) for q in env.sim.state.wrist_rot.numpy()]
     up = np.array([R[1, 2] for R in rots])  # palm normal's world up
     fingers_up = np.array([R[1, 1] for R in rots])
     v0 = np.stack([R.T @ v for R, v in zip(rots, env.sim.state.obj_vel.numpy())])
     along = arrival_direction(v0)
+    def palm_frame() -> np.ndarray:  # (n, 3) the object centre relative to the palm centre, in the wrist frame
+        s = env.sim.state
+        wpos, wrot, opos = s.wrist_pos.numpy(), s.wrist_rot.numpy(), s.obj_pos.numpy()
+        return np.stack([quat_to_matrix(wrot[e]).T @ (opos[e] - wpos[e]) - PALM_CENTRE for e in range(n)])
+
+    rel = palm_frame()
     step = 0
     while not ended.all():
         with torch.inference_mode():
             obs = env.step(act(obs))[0]["policy"]
         step += 1
-        s = env.sim.state
-        wpos, wrot, opos = s.wrist_pos.numpy(), s.wrist_rot.numpy(), s.obj_pos.numpy()
         counts = env.sim.derived.touch_count.numpy()
         inside = counts[:, :2].sum(1) > 0
-        rel = np.stack([quat_to_matrix(wrot[e]).T @ (opos[e] - wpos[e]) - PALM_CENTRE for e in range(n)])
+        prev, rel = rel, palm_frame()
         live = ~ended
-        closest[live] = np.minimum(closest[live], np.linalg.norm(rel[live], axis=1))
+        closest[live] = np.minimum(closest[live], segment_distance(prev[live], rel[live]))
         outside |= live & (counts[:, 2] > 0)
         new_touch = live & inside & ~touched
         first_touch[new_touch] = step
