@@ -93,12 +93,13 @@ def main(argv=None) -> int:
     fingers_up = np.array([R[1, 1] for R in rots])
     v0 = np.stack([R.T @ v for R, v in zip(rots, env.sim.state.obj_vel.numpy())])
     along = arrival_direction(v0)
-    def palm_frame() -> np.ndarray:  # (n, 3) the object centre relative to the palm centre, in the wrist frame
+
+    def object_in_palm() -> np.ndarray:  # (n, 3) the object centre relative to the palm centre, in the wrist frame
         s = env.sim.state
         wpos, wrot, opos = s.wrist_pos.numpy(), s.wrist_rot.numpy(), s.obj_pos.numpy()
         return np.stack([quat_to_matrix(wrot[e]).T @ (opos[e] - wpos[e]) - PALM_CENTRE for e in range(n)])
 
-    rel = palm_frame()
+    rel = object_in_palm()
     step = 0
     while not ended.all():
         with torch.inference_mode():
@@ -106,7 +107,7 @@ def main(argv=None) -> int:
         step += 1
         counts = env.sim.derived.touch_count.numpy()
         inside = counts[:, :2].sum(1) > 0
-        prev, rel = rel, palm_frame()
+        prev, rel = rel, object_in_palm()
         live = ~ended
         closest[live] = np.minimum(closest[live], segment_distance(prev[live], rel[live]))
         outside |= live & (counts[:, 2] > 0)
