@@ -185,21 +185,12 @@ def main(argv=None) -> int:
                    help="the heuristic meta brain starts the proactive brain at this object-palm distance [m] "
                         "(default: the far end of the distances the proactive brain was trained from, 0.24 for "
                         "the shipped ones)")
-    p.add_argument("--aim-distance", type=float, default=0.0, metavar="M",
-                   help="within this object-palm distance [m] a hand-written aim moves the palm onto the object's "
-                        "path on top of the reactive brain (warp_hand.palm_aim; default 0: off)")
-    p.add_argument("--aim-gain", type=float, default=1.0, metavar="G",
-                   help="the share of the remaining miss the aim removes each tick, 0 to 1 (default 1)")
     p.add_argument("--record", default=None, metavar="FILE.npz",
                    help="write the hand-overs (the throws whose proactive brain started) for "
                         "ProactiveConfig.handover_bank")
     a = p.parse_args(argv)
     if a.throws < 1:
         p.error(f"--throws must be at least 1, not {a.throws}")
-    if not 0.0 <= a.aim_distance <= 2.0:
-        p.error(f"--aim-distance must be within 0 to 2 m, not {a.aim_distance}")
-    if not 0.0 < a.aim_gain <= 1.0:
-        p.error(f"--aim-gain must be within 0 (excluded) to 1, not {a.aim_gain}")
     if a.start_distance is not None and not 0.05 <= a.start_distance <= 2.0:
         p.error(f"--start-distance must be within 0.05 to 2 m, not {a.start_distance}")
     from .cli import _device_ok
@@ -219,9 +210,7 @@ def main(argv=None) -> int:
     except PolicyError as exc:
         p.error(str(exc))
     env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed,
-                                                                               arm_in_proactive=a.arm,
-                                                                               arm_aim_distance=a.aim_distance,
-                                                                               arm_aim_gain=a.aim_gain))
+                                                                               arm_in_proactive=a.arm))
     m = measure(env, meta)
     print(json.dumps(summarize(m)))
     if a.record:

@@ -34,7 +34,6 @@ import warp as wp
 from warp_hand.kernels.proactive import proactive_rewards
 
 from ..model import HandBuilder
-from ..palm_aim import PalmAim, combined_step
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
 from .common import BatchedVecEnv
@@ -93,17 +92,8 @@ class TimingConfig:
     """What the arm does once the proactive brain has started. "brain" (ours since session 2): the reactive brain
     goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
     when the proactive one starts)."""
-    arm_aim_distance: float = 0.0
-    """Within this object-palm distance [m], until the proactive brain starts, a hand-written aim
-    (warp_hand.palm_aim) adds to the reactive brain's arm step, within the same per-tick limit, the step that moves
-    the palm in its own plane onto the object's path. 0: off (the brain alone, as in training). Not after the
-    start: moving the palm sideways under the fingers' catch cut the pipeline's hold from 43 to 29% (TRAINING.md,
-    session 37)."""
-    arm_aim_gain: float = 1.0
-    """The share of the remaining miss the aim removes each tick (1: all of it, within the speed limit)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
-        "hand": HANDS, "arm_aim_distance": NON_NEGATIVE, "arm_aim_gain": Limit(0.0, 1.0, lo_open=True),
-        "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
+        "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE,
         "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
@@ -122,7 +112,6 @@ class TimingEnv(BatchedVecEnv):
         self.num_envs = n = num_envs
         self.num_actions = 2
         self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed))
-        self._aim = PalmAim(self.reactive_env, c.arm_aim_distance, c.arm_aim_gain) if c.arm_aim_distance > 0 else None
         self.model = HandBuilder(c.hand).finalize(n, device)
         self.sim = HandSim(self.model, substeps=c.substeps_per_tick)
         self.device = self.reactive_env.device
@@ -191,11 +180,7 @@ class TimingEnv(BatchedVecEnv):
             arm_on = self.re_on & ~self.pro_on if c.arm_in_proactive == "still" else self.re_on
             re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * arm_on[:, None]
         q_old = re.q.clone()
-        step = re_act * np.radians(re.cfg.action_deg)
-        if self._aim is not None:
-            aim = self._aim.step(torch.minimum(torch.maximum(q_old + step, re.qmin), re.qmax), palm, self.tick)
-            step = combined_step(step, aim * (self.re_on & ~self.pro_on)[:, None], re.cfg.action_deg)
-        re.q.copy_(torch.minimum(torch.maximum(q_old + step, re.qmin), re.qmax))
+        re.q.copy_(torch.minimum(torch.maximum(re.q + re_act * np.radians(re.cfg.action_deg), re.qmin), re.qmax))
         moved = (re.q - q_old).abs()
         pos, rot = re.fk(re._q_wp)
         sim.set_wrist_target(pos, rot, self.tick)
