@@ -10,8 +10,9 @@
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default: the shipped soft brain's checkpoint ($INIT; session 34's, reports/gpu-2026-12-21-s34/
-#            checkpoints/proactive_soft_cur4096_346.pt; sessions 24-33 had gpu-2026-12-20's _230.pt), trained further on the recorded hand-overs with the wrist on its recorded
+#            default: the shipped soft brain's checkpoint ($INIT; session 37's, reports/gpu-2026-12-21-s37/
+#            checkpoints/proactive_soft_cur4096_362_332.pt; sessions 34-36 had gpu-2026-12-21-s34's _346.pt,
+#            sessions 24-33 gpu-2026-12-20's _230.pt), trained further on the recorded hand-overs with the wrist on its recorded
 #            path at learning rate 1e-4, on its own three banks (proactive_bank_path_cur.json), and on the two older
 #            ones alone (proactive_bank_path_both.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
@@ -37,7 +38,7 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
+INIT=${INIT:-reports/gpu-2026-12-21-s37/checkpoints/proactive_soft_cur4096_362_332.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_cur.json}
 ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT both:train/configs/proactive_bank_path_both.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'

@@ -31,7 +31,7 @@ import warp as wp
 
 from warp_hand.asset_files import HAND_KINDS
 
-SHIPPED_SOFT_INIT = "reports/gpu-2026-12-21-s34/checkpoints/proactive_soft_cur4096_346.pt"
+SHIPPED_SOFT_INIT = "reports/gpu-2026-12-21-s37/checkpoints/proactive_soft_cur4096_362_332.pt"
 """The shipped soft proactive brain's checkpoint (tools/device_s15.sh's INIT), where the tools acting with it start."""
 SHIPPED_SOFT_CONFIG = "train/configs/proactive_bank_path_cur.json"
 """The train config it was trained with (its recorded hand-overs, the wrist on its path)."""
