@@ -15,7 +15,10 @@ holds the object keeps it in contact with the hand, where an untrained one lets 
 does contact work only where there is contact. --tensorboard gives the runner a log folder (a temporary one), as
 `warp-hand train` does: rsl-rl's logger then keeps per-step sums of the rewards and episode extras inside the
 rollout and writes TensorBoard at the end of each iteration (its own phase, "logger.log"); without it the
-logger does nothing.
+logger does nothing. rollout_issue_s is how long the free-running pass's rollout loop takes to return to Python,
+the device not waited for: far below the physics' time, the host runs ahead and its launches are hidden; near it,
+something in the loop waits for the device (--sync-debug names torch's waits) or CUDA's queue of launches is full
+(about a thousand: a few steps' worth), which also paces the host at the device's speed.
 """
 from __future__ import annotations
 
@@ -63,6 +66,8 @@ def main(argv=None) -> int:
     p.add_argument("--iterations", type=int, default=3)
     p.add_argument("--init", default=None, help="a checkpoint whose networks act (default: untrained ones)")
     p.add_argument("--tensorboard", action="store_true", help="log as `warp-hand train` does (a temporary folder)")
+    p.add_argument("--sync-debug", action="store_true",
+                   help="CUDA: torch warns at every op that waits for the device, in the free-running pass")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     wp.config.quiet = True
@@ -101,15 +106,18 @@ def main(argv=None) -> int:
     obs = env.get_observations().to(runner.device)
 
     it = [0]
+    issued = [0.0]  # wall time of the rollouts' loops in the free-running pass, the device not waited for
 
     def iteration(obs):
         with torch.inference_mode():
+            t0 = time.perf_counter()
             for _ in range(steps):
                 actions = clock("policy act", alg.act, obs)
                 obs, rew, dones, extras = clock("env step (all)", env.step, actions)
                 clock("rsl-rl NaN check", find_nonfinite, obs, rew, dones, extras)
                 sd = clock("storage (process_env_step)", alg.process_env_step, obs, rew, dones, extras)
                 clock("logger", runner.logger.process_env_step, dones, extras, sd)
+            issued[0] += time.perf_counter() - t0
             clock("compute returns", alg.compute_returns, obs)
         loss, stats = clock("PPO update", alg.update)
         it[0] += 1
@@ -119,11 +127,17 @@ def main(argv=None) -> int:
 
     obs = iteration(obs)  # compile kernels, capture the graph
     sync()
+    issued[0] = 0.0
+    if a.sync_debug and dev.type == "cuda":
+        torch.cuda.set_sync_debug_mode("warn")  # torch warns at each op that waits for the device
     t = time.perf_counter()
     for _ in range(a.iterations):
         obs = iteration(obs)
     sync()
     free_s = (time.perf_counter() - t) / a.iterations
+    if a.sync_debug and dev.type == "cuda":
+        torch.cuda.set_sync_debug_mode("default")
+    rollout_issue_s = issued[0] / a.iterations
     timed[0] = True
     t = time.perf_counter()
     for _ in range(a.iterations):
@@ -145,13 +159,16 @@ def main(argv=None) -> int:
     res = {"device": str(dev), "num_envs": a.num_envs, "hand": a.hand, "init": a.init, "tensorboard": a.tensorboard,
            "steps_per_iteration": steps,
            "substeps_per_step": env.sim.substeps, "iteration_s": free_s, "iteration_s_synchronized": timed_s,
-           "phases_s": per_it, "kernels_ms_per_substep": kernels,
+           "rollout_issue_s": rollout_issue_s, "phases_s": per_it, "kernels_ms_per_substep": kernels,
            "envs_with_soft_contact": int((env.sim.derived.soft_count.numpy() > 0).sum()),
            "env_substeps_per_s_training": substeps / free_s,
            "env_substeps_per_s_physics_only": substeps / per_it["physics (HandSim.step)"]}
     res["share"] = res["env_substeps_per_s_training"] / res["env_substeps_per_s_physics_only"]
     print(f"{a.num_envs} envs on {dev}, {a.hand} hand: {free_s:.3f} s per iteration "
           f"({steps} steps x {env.sim.substeps} substeps), {timed_s:.3f} s with the phases synchronized")
+    print(f"  the rollout's {steps} steps returned to Python after {rollout_issue_s:.3f} s unsynchronized, against "
+          f"{per_it['physics (HandSim.step)']:.3f} s of physics (on a GPU: far less, the host ran ahead; about as "
+          f"much, it waited: see this tool's docstring)")
     for k, v in sorted(per_it.items(), key=lambda kv: -kv[1]):
         if k != "env step (all)":
             print(f"  {k:32s} {v:8.4f} s  {100 * v / timed_s:5.1f}%")
