@@ -13,8 +13,8 @@
 #            default: the shipped soft brain's checkpoint ($INIT; session 37's, reports/gpu-2026-12-21-s37/
 #            checkpoints/proactive_soft_cur4096_362_332.pt; sessions 34-36 had gpu-2026-12-21-s34's _346.pt,
 #            sessions 24-33 gpu-2026-12-20's _230.pt), trained further on the recorded hand-overs with the wrist on its recorded
-#            path at learning rate 1e-4, on its own three banks (proactive_bank_path_cur.json), and on the two older
-#            ones alone (proactive_bank_path_both.json)), then each
+#            path at learning rate 1e-4, on its own three banks (proactive_bank_path_cur.json), and on those with
+#            session 37's two banks of the trained timing brain's hand-overs (proactive_bank_path_s37.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
@@ -40,7 +40,7 @@ pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/a
 source tools/device_env.sh
 INIT=${INIT:-reports/gpu-2026-12-21-s37/checkpoints/proactive_soft_cur4096_362_332.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_cur.json}
-ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT both:train/configs/proactive_bank_path_both.json:$INIT}
+ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT s37:train/configs/proactive_bank_path_s37.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do
