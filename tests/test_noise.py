@@ -67,3 +67,28 @@ def test_noise_correlation_outside_0_1_is_an_error(tmp_path):
     bad.write_text(json.dumps({"noise_correlation": 1.0}))
     with pytest.raises(ValueError, match="noise_correlation"):
         load_overrides(default_config("proactive"), str(bad))
+
+
+def test_default_training_samples_through_this_distribution(tmp_path, monkeypatch):
+    calls = []
+    sample = CorrelatedGaussianDistribution.sample
+    monkeypatch.setattr(CorrelatedGaussianDistribution, "sample", lambda self: calls.append(1) or sample(self))
+    train("proactive", str(tmp_path / "run"), num_envs=8, max_iterations=1, hand="skeleton",
+          curriculum_starts=(0, 0, 0), progress=False)
+    assert len(calls) >= 24  # the rollout's 24 decisions (and the update's mini-batches) with the default config
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs CUDA: the device wait is a CUDA synchronization")
+def test_sampling_does_not_wait_for_the_device():
+    from rsl_rl.modules.distribution import GaussianDistribution
+    mean = torch.zeros(4096, 17, device="cuda")
+    ours, rsl = CorrelatedGaussianDistribution(17, init_std=0.3).cuda(), GaussianDistribution(17, init_std=0.3).cuda()
+    torch.cuda.set_sync_debug_mode("error")
+    try:
+        ours.update(mean)
+        ours.sample()
+        rsl.update(mean)
+        with pytest.raises(RuntimeError, match="synchroniz"):
+            rsl.sample()  # torch.normal's check of std on the host: the wait this class avoids
+    finally:
+        torch.cuda.set_sync_debug_mode("default")

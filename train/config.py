@@ -72,9 +72,9 @@ class PPOConfig:
         }
 
     def _distribution(self) -> dict:
-        cfg = {"class_name": "GaussianDistribution", "init_std": self.init_noise_std}
-        if self.noise_correlation > 0.0:
-            cfg.update(class_name="warp_hand.train.noise:CorrelatedGaussianDistribution", rho=self.noise_correlation)
+        # rsl-rl's Gaussian, sampled without a device wait (train/noise.py), correlated across decisions if rho > 0
+        cfg = {"class_name": "warp_hand.train.noise:CorrelatedGaussianDistribution", "init_std": self.init_noise_std,
+               "rho": self.noise_correlation}
         if self.max_noise_std > 0.0:
             cfg["std_range"] = (1e-6, self.max_noise_std)
         return cfg

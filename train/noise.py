@@ -1,4 +1,11 @@
-"""Temporally correlated exploration for PPO: rsl-rl's Gaussian with AR(1) noise across a rollout's decisions.
+"""PPO's exploration noise: rsl-rl's Gaussian, drawn without waiting for the GPU, and optionally with AR(1) noise
+across a rollout's decisions.
+
+Every training run uses this class (PPOConfig._distribution), correlated or not. rsl-rl's GaussianDistribution
+samples through torch.distributions.Normal.sample, i.e. torch.normal(mean, std), which checks std >= 0 on the host
+and so waits for the device at every decision (torch.cuda.set_sync_debug_mode flags it; session 38 on an H100: the
+rollout's host could not run ahead of the physics, and a training iteration at 8,192 envs took 1.18 s, 1.12 s with
+this sampler; BENCHMARKS.md). mean + std * randn draws the same Gaussian without the check.
 
 rsl-rl draws each decision's action noise afresh. At 25 Hz behind PD joints much of that white noise may average
 out before a finger moves far (the hypothesis; session 30 found no gain at CPU scale, TRAINING.md), while session
@@ -36,5 +43,6 @@ class CorrelatedGaussianDistribution(GaussianDistribution):
         key = (tuple(z.shape), z.device)
         if self.rho > 0.0 and key in self._eps:
             z = self.rho * self._eps[key] + math.sqrt(1.0 - self.rho * self.rho) * z
-        self._eps[key] = z
+        if self.rho > 0.0:
+            self._eps[key] = z
         return mean + std * z
