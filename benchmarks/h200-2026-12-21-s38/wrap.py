@@ -1,5 +1,10 @@
-"""Session 38's PPO-update variants around a tool: wrap.py VARIANT SCRIPT ARGS (VARIANT: base, fused, tf32, both)."""
-import os, runpy, sys, torch
+"""Session 38's variants around a tool: wrap.py VARIANT SCRIPT ARGS (VARIANT: rsl, base, fused, tf32, both)."""
+import os
+import runpy
+import sys
+
+import torch
+
 sys.path.insert(0, os.getcwd())
 variant, script = sys.argv[1], sys.argv[2]
 if variant in ("fused", "both"):
