@@ -97,14 +97,20 @@ def add_contact(A: mat66, C: wp.mat33, r: wp.vec3, h: float):
     return A
 
 
+MAX_WORDS = wp.constant(64)
+"""Words of an env's touching-point bits that object_step loads into its block's shared memory at once (soft_bits has
+ceil(num_points / 32) of them: 45 for the 1,424-point layer; at most 2,048 points, HandSim checks)."""
+
+
 @wp.func
-def touch_word(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, wi: int, use_bits: int,
-               num_points: int):
+def touch_word(words: wp.tile(dtype=wp.uint32, shape=(1, MAX_WORDS)), pen: wp.array2d(dtype=float), e: int, wi: int,
+               use_bits: int, num_points: int):
     """Word wi of env e's touching points, bit j for point wi * 32 + j: soft_bits' word (kernels.soft sets a
-    point's bit exactly where its depth is > 0), or without use_bits the same word built from the 32 points' depths
-    (the walk over every point, kept to measure the bits against)."""
+    point's bit exactly where its depth is > 0), read from the block's shared copy `words` (object_step loads the
+    env's words once: session 38), or without use_bits the same word built from the 32 points' depths (the walk over
+    every point, kept to measure the bits against)."""
     if use_bits != 0:
-        return bits[e, wi]
+        return wp.tile_extract(words, 0, wi)
     word = wp.uint32(0)
     for j in range(32):
         i = wi * 32 + j
@@ -124,8 +130,8 @@ def nth_bit(word: wp.uint32, n: int):
 
 
 @wp.func
-def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float), e: int, rank: int, wi: int,
-                  before: int, n_words: int, use_bits: int, num_points: int):
+def next_touching(words: wp.tile(dtype=wp.uint32, shape=(1, MAX_WORDS)), pen: wp.array2d(dtype=float), e: int,
+                  rank: int, wi: int, before: int, n_words: int, use_bits: int, num_points: int):
     """Env e's touching soft point of the given rank (0: the first in index order), searched from word wi, which
     has `before` touching points in the words before it: (that point's word, the touching points before that word,
     the point's index), the index -1 past the last. Lane k of a block takes ranks k, k + lanes, k + 2 lanes, ...
@@ -134,7 +140,7 @@ def next_touching(bits: wp.array2d(dtype=wp.uint32), pen: wp.array2d(dtype=float
     (10.9 words for 81 points on average in training, tools/touch_words.py) where this takes ceil(81 / 32) = 3
     rounds. The search itself only counts bits (a word with none is passed whole)."""
     while wi < n_words:
-        word = touch_word(bits, pen, e, wi, use_bits, num_points)
+        word = touch_word(words, pen, e, wi, use_bits, num_points)
         c = wp.bit_count(word)
         if rank < before + c:
             return wi, before, wi * 32 + nth_bit(word, rank - before)
@@ -202,6 +208,9 @@ def object_step(
     if soft_count_in[e] == 0:
         n_words = 0
     f_ext = obj_force[e]
+    # the env's touching-point words in shared memory, loaded by all lanes at once (words past n_words read 0): the
+    # walks below then search them without a global load per word
+    words = wp.tile_load(soft_bits_in, shape=(1, MAX_WORDS), offset=(e, 0), storage="shared")
 
     A = mat66()
     lin = wp.vec3()
@@ -221,7 +230,7 @@ def object_step(
             lin += g * h
             ang += wp.cross(r, g) * h
     rank = lane
-    wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
+    wi, before, i = next_touching(words, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
     while i >= 0:
         n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
                                        mu, ct_max, h, soft_m_eff)
@@ -230,7 +239,7 @@ def object_step(
         lin += g * h
         ang += wp.cross(r, g) * h
         rank += lanes
-        wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, wi, before, n_words, use_bits,
+        wi, before, i = next_touching(words, soft_pen_in, e, rank, wi, before, n_words, use_bits,
                                       num_points)
     A_sum = wp.tile_sum(wp.tile(A, preserve_type=True))
     b_sum = wp.tile_sum(wp.tile(vec6(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]), preserve_type=True))
@@ -251,7 +260,7 @@ def object_step(
             torque += wp.cross(r, f)
         contact_force_out[e, b] = f
     rank = lane
-    wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
+    wi, before, i = next_touching(words, soft_pen_in, e, rank, 0, 0, n_words, use_bits, num_points)
     while i >= 0:
         n, r, wb, C, f0 = soft_contact(e, i, soft_pos_in, soft_normal_in, soft_pen_in, soft_vpred_in, x, v, w, kn, dn,
                                        mu, ct_max, h, soft_m_eff)
@@ -260,7 +269,7 @@ def object_step(
         torque += wp.cross(r, f)
         soft_force_out[e, i] = f
         rank += lanes
-        wi, before, i = next_touching(soft_bits_in, soft_pen_in, e, rank, wi, before, n_words, use_bits,
+        wi, before, i = next_touching(words, soft_pen_in, e, rank, wi, before, n_words, use_bits,
                                       num_points)
     ft_sum = wp.tile_sum(wp.tile(vec6(force[0], force[1], force[2], torque[0], torque[1], torque[2]),
                                  preserve_type=True))

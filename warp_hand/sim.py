@@ -17,7 +17,7 @@ import warp as wp
 from warp_hand.kernels.contact import bone_object_contact
 from warp_hand.kernels.hand_dynamics import hand_dynamics
 from warp_hand.kernels.hand_kinematics import hand_kinematics
-from warp_hand.kernels.object_body import object_step
+from warp_hand.kernels.object_body import MAX_WORDS, object_step
 from warp_hand.kernels.reset import reset_envs
 from warp_hand.kernels.sensors import touch_sensors
 from warp_hand.kernels.soft import soft_integrate, soft_predict, soft_reset
@@ -111,6 +111,8 @@ class Derived:
         self.contact_bone_vel = wp.zeros((n, nb), dtype=wp.vec3, device=d)
         self.contact_force = wp.zeros((n, nb), dtype=wp.vec3, device=d)  # on the object [N]
         npt = model.num_points
+        if npt > 32 * MAX_WORDS:
+            raise ValueError(f"{npt} soft points: object_step keeps the touching bits of at most {32 * MAX_WORDS}")
         self.soft_vpred = wp.zeros((n, npt), dtype=wp.vec3, device=d)  # velocity without contact [m/s]
         self.soft_normal = wp.zeros((n, npt), dtype=wp.vec3, device=d)
         self.soft_pen = wp.zeros((n, npt), dtype=float, device=d)  # [m]
