@@ -145,6 +145,32 @@ def test_evaluate_noise_is_seeded_gaussian_around_the_mean_action(capsys):
     assert e.value.code == 2 and "--noise-std must be >= 0" in capsys.readouterr().err
 
 
+def test_evaluate_noise_from_a_checkpoint_has_its_learned_std_per_action(trained, tmp_path, capsys):
+    """--noise-from CKPT: the noise of the checkpoint's own std_param, action by action (per-action spread as
+    asked, from an independent draw's statistics), reported in the result; with --noise-std too it is an error."""
+    from warp_hand.train.evaluate import _noisy, learned_std
+    from warp_hand.train.evaluate import main as evaluate_main
+
+    root, _ = trained
+    ckpt = str(root / "proactive" / "latest.pt")
+    d = torch.load(ckpt, weights_only=False, map_location="cpu")
+    want = torch.linspace(0.05, 0.8, 17)  # a spread like a learned std's, written into the checkpoint
+    d["actor_state_dict"]["distribution.std_param"] = want.clone()
+    edited = tmp_path / "spread.pt"
+    torch.save(d, edited)
+    std = learned_std(str(edited), "proactive")
+    assert torch.equal(std, want)
+    a = _noisy(lambda obs: torch.zeros(obs.shape[0], 17), std, seed=3)(torch.zeros(20000, 1))
+    assert torch.allclose(a.std(0), want, rtol=0.03)
+    assert evaluate_main(["proactive", str(root / "proactive" / "policy.pt"), "--hand", "skeleton", "--episodes", "4",
+                          "--num-envs", "4", "--noise-from", str(edited)]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["noise_std"] == pytest.approx(want.tolist())
+    with pytest.raises(SystemExit) as e:
+        evaluate_main(["proactive", "x.pt", "--noise-std", "0.1", "--noise-from", str(edited)])
+    assert e.value.code == 2 and "not both" in capsys.readouterr().err
+
+
 def test_evaluate_plays_one_episode_per_env_and_round(trained):
     """Success per shape counts each env's first episode of a round; against an independent count of palm
     hits from the same envs and seed stepped by hand."""
