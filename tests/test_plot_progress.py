@@ -1,5 +1,7 @@
 """tools/plot_progress.py reads the pipeline rows of TRAINING.md's "Where issue 5 stands" table: the held share from
 the second column, the row's own session (the first named, not one in a parenthesis after it), and no other rows."""
+from pathlib import Path
+
 from conftest import load_tool
 
 TEXT = """intro
@@ -22,8 +24,6 @@ def test_rows_are_the_pipeline_rows_with_their_own_session():
 
 def test_the_real_table_has_its_rows(tmp_path):
     tool = load_tool("plot_progress")
-    from pathlib import Path
-
     data = tool.rows((Path(__file__).parents[1] / "TRAINING.md").read_text())
     assert len(data) >= 13 and all(0.0 < h < 100.0 for _, h in data)
     assert tool.main([str(Path(__file__).parents[1] / "TRAINING.md"), str(tmp_path / "p.png")]) == 0

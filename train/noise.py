@@ -40,9 +40,9 @@ class CorrelatedGaussianDistribution(GaussianDistribution):
     def sample(self) -> torch.Tensor:
         mean, std = self._distribution.mean, self._distribution.stddev
         z = torch.randn_like(mean)
-        key = (tuple(z.shape), z.device)
-        if self.rho > 0.0 and key in self._eps:
-            z = self.rho * self._eps[key] + math.sqrt(1.0 - self.rho * self.rho) * z
-        if self.rho > 0.0:
+        if self.rho > 0.0:  # the chain of this batch shape goes on (rho 0: white noise, no state)
+            key = (tuple(z.shape), z.device)
+            if key in self._eps:
+                z = self.rho * self._eps[key] + math.sqrt(1.0 - self.rho * self.rho) * z
             self._eps[key] = z
         return mean + std * z
