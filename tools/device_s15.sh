@@ -10,11 +10,12 @@
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
-#            default: the shipped soft brain's checkpoint ($INIT; session 37's, reports/gpu-2026-12-21-s37/
-#            checkpoints/proactive_soft_cur4096_362_332.pt; sessions 34-36 had gpu-2026-12-21-s34's _346.pt,
-#            sessions 24-33 gpu-2026-12-20's _230.pt), trained further on the recorded hand-overs with the wrist on its recorded
-#            path at learning rate 1e-4, on its own three banks (proactive_bank_path_cur.json), and on those with
-#            session 37's two banks of the trained timing brain's hand-overs (proactive_bank_path_s37.json)), then each
+#            default: the shipped soft brain's checkpoint ($INIT; session 39's, reports/gpu-2026-12-21-s39/
+#            checkpoints/proactive_soft_ent4096_1340.pt; sessions 37-38 had gpu-2026-12-21-s37's _362_332.pt,
+#            sessions 34-36 gpu-2026-12-21-s34's _346.pt, sessions 24-33 gpu-2026-12-20's _230.pt), trained further
+#            on the recorded hand-overs with the wrist on its recorded path at learning rate 1e-4 on its own three
+#            banks, with its own entropy 0.001 (proactive_bank_path_cur_ent001.json) and with none
+#            (proactive_bank_path_cur_ent0.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
@@ -38,9 +39,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/gpu-2026-12-21-s37/checkpoints/proactive_soft_cur4096_362_332.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
-CFG=${CFG:-train/configs/proactive_bank_path_cur.json}
-ARMS=${ARMS:-cur:train/configs/proactive_bank_path_cur.json:$INIT s37:train/configs/proactive_bank_path_s37.json:$INIT}
+INIT=${INIT:-reports/gpu-2026-12-21-s39/checkpoints/proactive_soft_ent4096_1340.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
+CFG=${CFG:-train/configs/proactive_bank_path_cur_ent001.json}
+ARMS=${ARMS:-ent:train/configs/proactive_bank_path_cur_ent001.json:$INIT ent0:train/configs/proactive_bank_path_cur_ent0.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do
@@ -129,8 +130,11 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     done ;;
   seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
     # shipped soft brain and each run of $ARMS that the warm machine has (pipeline_handover made its /tmp/pol_NAME)
-    mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
-    for pol in /tmp/pol_*; do
+    # (session 39: SEEDS_SHIPPED=0 leaves the shipped brain out; SEEDS_POLS="/tmp/pol_a ..." picks the runs)
+    if [ "${SEEDS_SHIPPED:-1}" != 0 ]; then
+      mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
+    fi
+    for pol in ${SEEDS_POLS:-/tmp/pol_*}; do
       cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}
       for s in ${SEEDS:-15 16 17}; do
         timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
