@@ -9,7 +9,8 @@
 #            networks ($INIT, its config $CFG; default the shipped soft brain's own checkpoint on the bank), the
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
-#   train    soft proactive brains side by side for $MINUTES minutes at 4096 envs each (ARMS="name:config:init ...";
+#   train    soft proactive brains side by side for $MINUTES minutes at $TRAIN_ENVS envs each (default 4096; session 39)
+#            (ARMS="name:config:init ...";
 #            default: the shipped soft brain's checkpoint ($INIT; session 39's, reports/gpu-2026-12-21-s39/
 #            checkpoints/proactive_soft_ent4096_1340.pt; sessions 37-38 had gpu-2026-12-21-s37's _362_332.pt,
 #            sessions 34-36 gpu-2026-12-21-s34's _346.pt, sessions 24-33 gpu-2026-12-20's _230.pt), trained further
@@ -117,7 +118,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     for arm in $ARMS; do
       IFS=: read -r name cfg init <<< "$arm"
       if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt); else start=(--init "$init"); fi
-      RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs 4096 --seed 0 \
+      RUN=$name bash tools/device_train.sh "${MINUTES:-6}" proactive --hand soft --num-envs "${TRAIN_ENVS:-4096}" --seed 0 \
         --config "$cfg" --max-iterations 100000 --curriculum 0,0,0 "${start[@]}" > "$OUT/dt_$name.txt" 2>&1 &
     done
     wait; pack
