@@ -99,10 +99,14 @@ def test_the_folded_bias_shifts_the_policy_output_by_the_offset(tool, tmp_path):
     bias = torch.linspace(-0.3, 0.3, 17)
     out = str(tmp_path / "biased.pt")
     tool.fold_output_bias(src, bias, out, {"by": "test"})
-    obs = torch.randn(8, 305)
+    obs = torch.randn(8, 305, generator=torch.Generator().manual_seed(0))
     with torch.no_grad():
-        shift = torch.jit.load(out)(obs) - torch.jit.load(src)(obs)
-    torch.testing.assert_close(shift, bias.expand(8, -1), atol=1e-5, rtol=0)
+        before = torch.jit.load(src)(obs)
+        shift = torch.jit.load(out)(obs) - before
+    # float32 rounds the two outputs apart by a few ulps of their size (random observations through the normalizer
+    # give outputs of tens); a wrong fold would be off by the bias steps, 0.0375
+    tol = 8 * torch.finfo(torch.float32).eps * max(1.0, before.abs().max().item())
+    torch.testing.assert_close(shift, bias.expand(8, -1), atol=tol, rtol=0)
     info = json.load(open(tmp_path / "biased.json"))
     assert info["ppo"]["env"]["handover_wrist"] == "path" and len(info["output_bias"]["bias"]) == 17
 
