@@ -136,6 +136,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
     fi
     for pol in ${SEEDS_POLS:-/tmp/pol_*}; do
+      [ "${SEEDS_SHIPPED:-1}" = 0 ] && [ "$pol" = /tmp/pol_shipped ] && continue  # an earlier call's copy
       cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}
       for s in ${SEEDS:-15 16 17}; do
         timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
