@@ -226,6 +226,7 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
                     curriculum_starts=(0, 0, 0), progress=False)
     assert summary["start_iteration"] == 0 and summary["iterations"] == 1 and summary["hand"] == "soft"
     assert summary["init"]["hand"] == "skeleton" and summary["curriculum"]["lesson"] == 3
+    assert summary["init"]["optimizer"] == "fresh"  # another hand: its Adam state is not carried
     new = torch.load(str(tmp_path / "soft" / "latest.pt"), weights_only=False)["actor_state_dict"]
     fresh = train("proactive", str(tmp_path / "fresh"), num_envs=2, max_iterations=1, hand="skeleton", seed=1,
                   progress=False)  # (seed 0 would draw the source run's initial weights again)
@@ -242,6 +243,38 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
         train("proactive", str(tmp_path / "y"), num_envs=2, max_iterations=1, hand="skeleton",
               init=str(root / "reactive" / "latest.pt"), progress=False)
 
+
+
+def test_init_carries_the_optimizer_state_of_a_full_checkpoint(trained, tmp_path):
+    """--init from a checkpoint with its optimizer (a run's latest.pt): Adam's moments and step counts come along,
+    with this run's learning rate; --fresh-optimizer, or a checkpoint without that state, starts Adam afresh (its
+    step counts are this run's alone)."""
+    root, _ = trained
+    ckpt = root / "reactive" / "latest.pt"
+    src = torch.load(str(ckpt), weights_only=False)
+
+    def adam_steps(path):
+        state = torch.load(str(path), weights_only=False)["optimizer_state_dict"]
+        return {int(v["step"]) for v in state["state"].values()}, state["param_groups"][0]["lr"]
+
+    before, lr_before = adam_steps(ckpt)
+    cfg = tmp_path / "lr.json"
+    cfg.write_text(json.dumps({"learning_rate": 2e-4}))
+    assert len(before) == 1 and lr_before != 2e-4
+    runs = {}
+    for name, kwargs in {"carried": {}, "fresh": {"fresh_optimizer": True}}.items():
+        runs[name] = train("reactive", str(tmp_path / name), num_envs=4, max_iterations=1, init=str(ckpt),
+                           config=str(cfg), progress=False, **kwargs)
+        assert runs[name]["init"]["optimizer"] == name and runs[name]["start_iteration"] == 0
+    (fresh,), lr_fresh = adam_steps(tmp_path / "fresh" / "latest.pt")
+    (carried,), lr_carried = adam_steps(tmp_path / "carried" / "latest.pt")
+    assert carried == before.pop() + fresh and lr_carried == lr_fresh == 2e-4
+    stripped = tmp_path / "stripped.pt"
+    torch.save({k: v for k, v in src.items() if k != "optimizer_state_dict"}, str(stripped))
+    summary = train("reactive", str(tmp_path / "from_stripped"), num_envs=4, max_iterations=1, init=str(stripped),
+                    progress=False)
+    assert summary["init"]["optimizer"] == "fresh"
+    assert adam_steps(tmp_path / "from_stripped" / "latest.pt")[0] == {fresh}
 
 
 def test_init_with_the_default_curriculum_says_that_it_starts_with_spheres(trained, tmp_path, capsys):
@@ -280,6 +313,7 @@ def test_init_gives_a_table_5_1_brain_the_thumb_x_action(trained, tmp_path):
     summary = train("proactive", str(tmp_path / "thumb"), num_envs=2, max_iterations=1, hand="skeleton", init=ckpt,
                     config=str(cfg), curriculum_starts=(0, 0, 0), progress=False)
     assert summary["num_actions"] == 18 and summary["init"]["num_actions"] == 17
+    assert summary["init"]["optimizer"] == "fresh"  # a widened actor's Adam state would not fit
     path = str(tmp_path / "thumb" / "policy.pt")
     policy = load_policy(path, summary["obs_dim"], 18, "proactive")
     assert policy.env_overrides == {"thumb_x_action": True}
@@ -302,6 +336,9 @@ def test_a_missing_init_or_resume_checkpoint_is_an_error_before_anything_is_writ
                   "--no-progress"])
         assert e.value.code == 2 and "not found" in capsys.readouterr().err
         assert not out.exists()
+    with pytest.raises(SystemExit) as e:
+        main(["train", "reactive", "--fresh-optimizer", "--out", str(tmp_path / "f"), "--no-progress"])
+    assert e.value.code == 2 and "--fresh-optimizer goes with --init" in capsys.readouterr().err
 
 
 def test_max_noise_std_caps_the_exploration_noise_of_an_init_run(trained, tmp_path, monkeypatch):

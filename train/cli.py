@@ -21,7 +21,10 @@ def add_parser(sub) -> None:
                    help="continue from a checkpoint (e.g. OUT/latest.pt)")
     t.add_argument("--init", default=None, metavar="CHECKPOINT",
                    help="start a new run from another run's networks (e.g. a skeleton-hand run for the soft hand, "
-                        "or a run on other throws); iteration, optimizer and curriculum start afresh")
+                        "or a run on other throws); iteration and curriculum start afresh, the optimizer's state "
+                        "comes along where the checkpoint has it (same hand and actions)")
+    t.add_argument("--fresh-optimizer", action="store_true",
+                   help="with --init: start the optimizer afresh even where the checkpoint has its state")
     t.add_argument("--config", default=None, metavar="FILE", help="JSON file overriding PPO settings (train/config.py)")
     t.add_argument("--hand", default="soft", choices=HAND_KINDS)
     t.add_argument("--curriculum", default="100,200,300", help="iterations at which cube, capsule, prism join "
@@ -39,6 +42,8 @@ def run(a, error) -> int:
 
     if a.num_envs < 1 or a.max_iterations < 1:
         error("--num-envs and --max-iterations must be at least 1")
+    if a.fresh_optimizer and not a.init:
+        error("--fresh-optimizer goes with --init")
     if a.max_minutes is not None and a.max_minutes <= 0:
         error("--max-minutes must be positive")
     try:
@@ -50,7 +55,8 @@ def run(a, error) -> int:
     try:
         summary = train(a.learner, a.out or f"runs/{a.learner}", a.device, a.num_envs, a.seed, a.max_iterations,
                         a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy},
-                        starts, progress=not a.no_progress, max_minutes=a.max_minutes, init=a.init)
+                        starts, progress=not a.no_progress, max_minutes=a.max_minutes, init=a.init,
+                        fresh_optimizer=a.fresh_optimizer)
     except (CheckpointError, ValueError) as exc:
         error(str(exc))
     if summary.get("rank", 0) != 0:  # torchrun: rank 0 reports

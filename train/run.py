@@ -145,10 +145,12 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
 def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed: int = 0, max_iterations: int = 100,
           resume: str | None = None, config: str | None = None, hand: str = "soft", policies: dict | None = None,
           curriculum_starts: tuple[int, ...] = (100, 200, 300), progress: bool = True,
-          max_minutes: float | None = None, init: str | None = None) -> dict:
+          max_minutes: float | None = None, init: str | None = None, fresh_optimizer: bool = False) -> dict:
     """Train one learner; returns a summary (also written to out/policy.json). With max_minutes, training
     stops after the first iteration that ends past that wall time, and is saved and exported as if
-    max_iterations had been reached."""
+    max_iterations had been reached. With init, the optimizer's state comes along where the checkpoint has it
+    and the networks carry on unchanged (the same hand, no widened actor) unless fresh_optimizer; its learning
+    rate is this run's."""
     cfg = load_overrides(default_config(learner), config)
     size, rank, local = world()
     if size > 1:  # torchrun: one simulator per process and GPU, different throws on each
@@ -199,13 +201,25 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     if resume:
         _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
-    if init:  # a new run (iteration 0, fresh optimizer and curriculum) from another run's networks
+    if init:  # a new run (iteration 0, its own curriculum) from another run's networks
         _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
         ckpt = torch.load(init, weights_only=False, map_location=torch_device)
-        if init_meta["num_actions"] < env.num_actions:  # e.g. a Table 5.1 brain given the thumb_x_action
+        widened = init_meta["num_actions"] < env.num_actions
+        if widened:  # e.g. a Table 5.1 brain given the thumb_x_action
             ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
         runner.alg.load(ckpt, {"actor": True, "critic": True}, strict=True)
-        meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"]}
+        # A fresh Adam's first steps move every weight by about the learning rate whatever its gradient (the
+        # moments start at zero): session 40 measured one such iteration of a trained soft brain costing 54 of 509
+        # held hand-overs, where the carried state cost none (TRAINING.md). So the state comes along where it can.
+        carry = (not fresh_optimizer and "optimizer_state_dict" in ckpt and not widened
+                 and init_meta["hand"] == hand)
+        if carry:
+            runner.alg.optimizer.load_state_dict(ckpt["optimizer_state_dict"])
+            for group in runner.alg.optimizer.param_groups:  # this run's rate, not the checkpoint's
+                group["lr"] = cfg.learning_rate
+            runner.alg.learning_rate = cfg.learning_rate
+        meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"],
+                        "optimizer": "carried" if carry else "fresh"}
         if curriculum is not None and curriculum.lesson < len(curriculum.starts) and rank == 0:
             print(f"note: --init starts the shape curriculum afresh: shapes {list(curriculum.shapes())} until "
                   f"iteration {curriculum.starts[curriculum.lesson]}; --curriculum 0,0,0 trains on every shape from "
