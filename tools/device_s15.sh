@@ -10,13 +10,15 @@
 #            latter also with rsl-rl's TensorBoard logger on (session 19: --tensorboard), then
 #            `warp-hand train` itself for 20 iterations from it
 #   train    soft proactive brains side by side for $MINUTES minutes at $TRAIN_ENVS envs each (default 4096; session 39)
+#            (session 40: --init carries a full checkpoint's optimizer state, e.g. OUT/latest.pt's, so the default
+#            INIT has it; a checkpoint without it starts Adam afresh, whose first steps cost held catches)
 #            (ARMS="name:config:init ...";
-#            default: the shipped soft brain's checkpoint ($INIT; session 39's, reports/gpu-2026-12-21-s39/
-#            checkpoints/proactive_soft_ent4096_1340.pt; sessions 37-38 had gpu-2026-12-21-s37's _362_332.pt,
-#            sessions 34-36 gpu-2026-12-21-s34's _346.pt, sessions 24-33 gpu-2026-12-20's _230.pt), trained further
-#            on the recorded hand-overs with the wrist on its recorded path at learning rate 1e-4 on its own three
-#            banks, with its own entropy 0.001 (proactive_bank_path_cur_ent001.json) and with none
-#            (proactive_bank_path_cur_ent0.json)), then each
+#            default: the shipped soft brain's checkpoint ($INIT; session 40's, reports/gpu-2026-12-22-s40/
+#            checkpoints/proactive_soft_ent0_4096_613.pt, with its optimizer; session 39 had gpu-2026-12-21-s39's
+#            _1340.pt, sessions 37-38 gpu-2026-12-21-s37's _362_332.pt, sessions 34-36 gpu-2026-12-21-s34's _346.pt,
+#            sessions 24-33 gpu-2026-12-20's _230.pt; the last three are in git history only, their folders' README),
+#            trained further on the recorded hand-overs with the wrist on its recorded path at learning rate 1e-4 on
+#            its own three banks with no entropy bonus (its own recipe, proactive_bank_path_cur_ent0.json)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
@@ -40,9 +42,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/gpu-2026-12-21-s39/checkpoints/proactive_soft_ent4096_1340.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
-CFG=${CFG:-train/configs/proactive_bank_path_cur_ent001.json}
-ARMS=${ARMS:-ent:train/configs/proactive_bank_path_cur_ent001.json:$INIT ent0:train/configs/proactive_bank_path_cur_ent0.json:$INIT}
+INIT=${INIT:-reports/gpu-2026-12-22-s40/checkpoints/proactive_soft_ent0_4096_613.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
+CFG=${CFG:-train/configs/proactive_bank_path_cur_ent0.json}
+ARMS=${ARMS:-ent0:train/configs/proactive_bank_path_cur_ent0.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do

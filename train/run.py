@@ -209,8 +209,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
         runner.alg.load(ckpt, {"actor": True, "critic": True}, strict=True)
         # A fresh Adam's first steps move every weight by about the learning rate whatever its gradient (the
-        # moments start at zero): session 40 measured one such iteration of a trained soft brain costing 54 of 509
-        # held hand-overs, where the carried state cost none (TRAINING.md). So the state comes along where it can.
+        # moments start at zero): session 40 measured one such iteration of a trained soft brain costing 20-54 of
+        # its 241 held training hand-overs, where the carried state lost none (TRAINING.md). So it comes along.
         carry = (not fresh_optimizer and "optimizer_state_dict" in ckpt and not widened
                  and init_meta["hand"] == hand)
         if carry:
