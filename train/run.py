@@ -109,6 +109,13 @@ def _widen_actor(ckpt: dict, num_actions: int, std: float) -> dict:
     return {**ckpt, "actor_state_dict": actor}
 
 
+def _set_learning_rate(alg, lr: float) -> None:
+    """Set PPO's learning rate after its optimizer state was loaded (which brings the saved rate along)."""
+    for group in alg.optimizer.param_groups:
+        group["lr"] = lr
+    alg.learning_rate = lr
+
+
 def env_config_class(learner: str):
     """The config class of a learner's environment."""
     from warp_hand.envs.proactive import ProactiveConfig
@@ -201,6 +208,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     if resume:
         _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
+        if cfg.schedule == "fixed":  # the config's rate, as its other settings (adaptive: the schedule's own state)
+            _set_learning_rate(runner.alg, cfg.learning_rate)
     if init:  # a new run (iteration 0, its own curriculum) from another run's networks
         _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
         ckpt = torch.load(init, weights_only=False, map_location=torch_device)
@@ -215,9 +224,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
                  and init_meta["hand"] == hand)
         if carry:
             runner.alg.optimizer.load_state_dict(ckpt["optimizer_state_dict"])
-            for group in runner.alg.optimizer.param_groups:  # this run's rate, not the checkpoint's
-                group["lr"] = cfg.learning_rate
-            runner.alg.learning_rate = cfg.learning_rate
+            _set_learning_rate(runner.alg, cfg.learning_rate)  # this run's rate, not the checkpoint's
         meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"],
                         "optimizer": "carried" if carry else "fresh"}
         if curriculum is not None and curriculum.lesson < len(curriculum.starts) and rank == 0:
