@@ -3,7 +3,7 @@ checkpoints are gone: the shipped brains are exported policies only.
 
 The actor (observation normalizer and MLP) is the policy's; the exploration std is --std for every action; the
 critic and the run's infos (format, meta, curriculum) come from a donor checkpoint of the same learner and
-observation size (its optimizer state is dropped: --init starts a fresh optimizer anyway).
+observation size (its optimizer state is dropped: it is the donor's networks', so --init starts Adam afresh).
 
     python tools/checkpoint_from_policy.py assets/policies/proactive_soft.pt --donor runs/X/latest.pt \
         --std 0.1 --out runs/proactive_soft_init.pt
