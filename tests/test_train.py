@@ -248,7 +248,7 @@ def test_init_starts_a_new_run_from_another_runs_networks(trained, tmp_path):
 def test_init_carries_the_optimizer_state_of_a_full_checkpoint(trained, tmp_path):
     """--init from a checkpoint with its optimizer (a run's latest.pt): Adam's moments and step counts come along,
     with this run's learning rate; --fresh-optimizer, or a checkpoint without that state, starts Adam afresh (its
-    step counts are this run's alone). --resume keeps the state and takes the config's rate too."""
+    step counts are this run's alone). --resume keeps the state, and takes a rate that its config file names."""
     root, _ = trained
     ckpt = root / "reactive" / "latest.pt"
     src = torch.load(str(ckpt), weights_only=False)
@@ -269,11 +269,14 @@ def test_init_carries_the_optimizer_state_of_a_full_checkpoint(trained, tmp_path
     (fresh,), lr_fresh = adam_steps(tmp_path / "fresh" / "latest.pt")
     (carried,), lr_carried = adam_steps(tmp_path / "carried" / "latest.pt")
     assert carried == before.pop() + fresh and lr_carried == lr_fresh == 2e-4
-    # --resume with a config of another rate: the config's rate (fixed schedule), as with its other settings
+    # --resume: the run's own rate goes on, unless the config file names another (fixed schedule)
+    latest = str(tmp_path / "carried" / "latest.pt")
+    train("reactive", str(tmp_path / "carried"), num_envs=4, max_iterations=1, resume=latest, progress=False)
+    assert adam_steps(latest) == ({carried + fresh}, 2e-4)
     cfg.write_text(json.dumps({"learning_rate": 3e-4}))
-    train("reactive", str(tmp_path / "carried"), num_envs=4, max_iterations=1,
-          resume=str(tmp_path / "carried" / "latest.pt"), config=str(cfg), progress=False)
-    assert adam_steps(tmp_path / "carried" / "latest.pt") == ({carried + fresh}, 3e-4)
+    train("reactive", str(tmp_path / "carried"), num_envs=4, max_iterations=1, resume=latest, config=str(cfg),
+          progress=False)
+    assert adam_steps(latest) == ({carried + 2 * fresh}, 3e-4)
     stripped = tmp_path / "stripped.pt"
     torch.save({k: v for k, v in src.items() if k != "optimizer_state_dict"}, str(stripped))
     summary = train("reactive", str(tmp_path / "from_stripped"), num_envs=4, max_iterations=1, init=str(stripped),

@@ -208,8 +208,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     if resume:
         _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
-        if cfg.schedule == "fixed":  # the config's rate, as its other settings (adaptive: the schedule's own state)
-            _set_learning_rate(runner.alg, cfg.learning_rate)
+        if cfg.schedule == "fixed" and config and "learning_rate" in json.loads(Path(config).read_text()):
+            _set_learning_rate(runner.alg, cfg.learning_rate)  # the file's rate; else the run's own goes on
     if init:  # a new run (iteration 0, its own curriculum) from another run's networks
         _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
         ckpt = torch.load(init, weights_only=False, map_location=torch_device)
