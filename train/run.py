@@ -216,14 +216,13 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         widened = init_meta["num_actions"] < env.num_actions
         if widened:  # e.g. a Table 5.1 brain given the thumb_x_action
             ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
-        runner.alg.load(ckpt, {"actor": True, "critic": True}, strict=True)
         # A fresh Adam's first steps move every weight by about the learning rate whatever its gradient (the
         # moments start at zero): session 40 measured one such iteration of a trained soft brain costing 20-54 of
         # its 241 held training hand-overs, where the carried state lost none (TRAINING.md). So it comes along.
         carry = (not fresh_optimizer and "optimizer_state_dict" in ckpt and not widened
                  and init_meta["hand"] == hand)
+        runner.alg.load(ckpt, {"actor": True, "critic": True, "optimizer": carry}, strict=True)
         if carry:
-            runner.alg.optimizer.load_state_dict(ckpt["optimizer_state_dict"])
             _set_learning_rate(runner.alg, cfg.learning_rate)  # this run's rate, not the checkpoint's
         meta["init"] = {"checkpoint": str(init), "hand": init_meta["hand"], "num_actions": init_meta["num_actions"],
                         "optimizer": "carried" if carry else "fresh"}
