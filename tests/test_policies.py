@@ -32,7 +32,7 @@ def test_shipped_policy_runs_in_its_environment(name):
         assert res["success"] > 0.8, res
     if name == "proactive_skeleton":  # TRAINING.md: 62.7% held on 1024 throws; the random brain holds 0%
         assert res["success"] > 0.35, res
-    if name == "proactive_soft":  # TRAINING.md: 38.9% of the 509 held-out recorded hand-overs (the brain before: 37.9%)
+    if name == "proactive_soft":  # TRAINING.md: 38.1% of the 509 held-out recorded hand-overs (the brain before: 38.9%)
         assert res["success"] > 0.04, res
 
 
