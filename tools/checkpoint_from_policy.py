@@ -21,11 +21,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def convert(policy: str, donor: str, std: float) -> dict:
-    from train.run import read_checkpoint
+    from train.run import load_checkpoint
 
-    infos = read_checkpoint(donor, "proactive")
+    d = load_checkpoint(donor, "proactive")
+    infos = d["infos"]
     actor = {k: v.clone() for k, v in torch.jit.load(policy, map_location="cpu").state_dict().items()}
-    d = torch.load(donor, weights_only=False, map_location="cpu")
     want = {k for k in d["actor_state_dict"] if k != "distribution.std_param"}
     if set(actor) != want:
         raise ValueError(f"{policy!r} holds {sorted(actor)}, the donor's actor {sorted(want)}")

@@ -44,10 +44,10 @@ def _noisy(act, std: float | torch.Tensor, seed: int):
 def learned_std(path: str, learner: str) -> torch.Tensor:
     """A training checkpoint's exploration std, one per action: its actor's std_param within the range rsl-rl
     clamps it to (at least 1e-6, at most the run's max_noise_std where that is set)."""
-    from .run import read_checkpoint
+    from .run import load_checkpoint
 
-    infos = read_checkpoint(path, learner)
-    actor = torch.load(path, weights_only=False, map_location="cpu")["actor_state_dict"]
+    ckpt = load_checkpoint(path, learner)
+    infos, actor = ckpt["infos"], ckpt["actor_state_dict"]
     if "distribution.std_param" not in actor:
         raise ValueError(f"checkpoint {path!r} has no learned std (distribution.std_param)")
     cap = float(infos["meta"].get("ppo", {}).get("max_noise_std", 0.0))

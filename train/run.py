@@ -69,6 +69,11 @@ class Runner(OnPolicyRunner):
 
 def read_checkpoint(path: str, learner: str) -> dict:
     """A checkpoint's infos, checked: readable, our format, the same learner."""
+    return load_checkpoint(path, learner)["infos"]
+
+
+def load_checkpoint(path: str, learner: str) -> dict:
+    """The whole checkpoint (networks, optimizer, infos) on the CPU, checked as read_checkpoint checks it."""
     try:
         d = torch.load(path, weights_only=False, map_location="cpu")
     except FileNotFoundError:
@@ -80,7 +85,7 @@ def read_checkpoint(path: str, learner: str) -> dict:
         raise CheckpointError(f"checkpoint {path!r} is not a warp-hand checkpoint of format {FORMAT_VERSION}")
     if infos["meta"]["learner"] != learner:
         raise CheckpointError(f"checkpoint {path!r} is of the {infos['meta']['learner']} learner, not {learner}")
-    return infos
+    return d
 
 
 def _check_fits(what: str, meta: dict, env, widen: bool = False) -> None:
@@ -169,7 +174,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         raise ValueError("give --resume (continue a run) or --init (start a new run from its weights), not both")
     # the checkpoints are checked before anything is written or built
     infos = read_checkpoint(resume, learner) if resume else None
-    init_meta = read_checkpoint(init, learner)["meta"] if init else None
+    init_ckpt = load_checkpoint(init, learner) if init else None  # on the CPU: load_state_dict moves it
+    init_meta = init_ckpt["infos"]["meta"] if init else None
     try:  # and so are the config file's env settings
         check_settings(env_config_class(learner), cfg.env)
     except ValueError as exc:
@@ -212,7 +218,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             _set_learning_rate(runner.alg, cfg.learning_rate)  # the file's rate; else the run's own goes on
     if init:  # a new run (iteration 0, its own curriculum) from another run's networks
         _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
-        ckpt = torch.load(init, weights_only=False, map_location=torch_device)
+        ckpt = init_ckpt
         widened = init_meta["num_actions"] < env.num_actions
         if widened:  # e.g. a Table 5.1 brain given the thumb_x_action
             ckpt = _widen_actor(ckpt, env.num_actions, cfg.init_noise_std)
