@@ -96,8 +96,13 @@ def default_config(learner: str) -> PPOConfig:
 
 def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
     """Override fields from a JSON file {field: value}; unknown keys and wrong types are errors."""
+    return read_overrides(cfg, path)[0]
+
+
+def read_overrides(cfg: PPOConfig, path: str | None) -> tuple[PPOConfig, frozenset[str]]:
+    """load_overrides, and the names of the settings the file gives (e.g. whether it names a learning rate)."""
     if path is None:
-        return cfg
+        return cfg, frozenset()
     try:
         with open(path) as f:
             doc = json.load(f)
@@ -131,4 +136,4 @@ def load_overrides(cfg: PPOConfig, path: str | None) -> PPOConfig:
     if values["shape_sampling"] not in SAMPLING:
         raise ValueError(f"config file {path!r}: shape_sampling must be one of {', '.join(SAMPLING)}, "
                          f"not {values['shape_sampling']!r}")
-    return PPOConfig(**values)
+    return PPOConfig(**values), frozenset(doc)

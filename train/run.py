@@ -19,7 +19,7 @@ from rsl_rl.runners import OnPolicyRunner
 from warp_hand.envs.settings import check_settings, env_config
 from warp_hand.evaluation import SHAPES
 
-from .config import default_config, load_overrides
+from .config import default_config, read_overrides
 from .curriculum import LESSONS, ShapeCurriculum
 from .policy_file import CheckpointError, load_policy, load_proactive_policy
 
@@ -163,7 +163,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     max_iterations had been reached. With init, the optimizer's state comes along where the checkpoint has it
     and the networks carry on unchanged (the same hand, no widened actor) unless fresh_optimizer; its learning
     rate is this run's."""
-    cfg = load_overrides(default_config(learner), config)
+    cfg, given = read_overrides(default_config(learner), config)
     size, rank, local = world()
     if size > 1:  # torchrun: one simulator per process and GPU, different throws on each
         if device.startswith("cuda"):
@@ -214,7 +214,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     if resume:
         _check_fits(f"checkpoint {resume!r}", infos["meta"], env)
         runner.load(resume, map_location=torch_device)
-        if cfg.schedule == "fixed" and config and "learning_rate" in json.loads(Path(config).read_text()):
+        if cfg.schedule == "fixed" and "learning_rate" in given:
             _set_learning_rate(runner.alg, cfg.learning_rate)  # the file's rate; else the run's own goes on
     if init:  # a new run (iteration 0, its own curriculum) from another run's networks
         _check_fits(f"--init {init!r}", init_meta, env, widen=learner == "proactive")
