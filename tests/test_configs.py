@@ -22,7 +22,7 @@ def test_config_loads_for_its_learner(path):
     learner = path.name.split("_")[0]
     assert learner in ("proactive", "reactive", "timing"), f"{path.name}: its name must start with its learner"
     cfg = load_overrides(default_config(learner), str(path))
-    check_settings(env_config_class(learner), cfg.env)
+    check_settings(env_config_class(learner, cfg.arena), cfg.env)
     if cfg.env.get("handover_bank"):
         bank = handover_bank.load(cfg.env["handover_bank"])
         assert len(bank["shape"]) > 0

@@ -411,6 +411,10 @@ def test_an_exported_policy_becomes_an_init_checkpoint(trained, tmp_path):
         cfp.main([str(root / "reactive" / "policy.pt"), "--donor", str(run / "latest.pt"),
                   "--out", str(tmp_path / "r")])
     assert e.value.code == 2 and not (tmp_path / "r").exists()
+    reactive = root / "reactive"  # another learner, the donor's std action by action
+    ckpt = cfp.convert(str(reactive / "policy.pt"), str(reactive / "latest.pt"), None, "reactive")
+    donor = torch.load(str(reactive / "latest.pt"), weights_only=False)["actor_state_dict"]
+    assert all(torch.equal(ckpt["actor_state_dict"][k], v) for k, v in donor.items())
 
 
 def test_the_cli_reports_a_resumed_runs_own_iterations(tmp_path, capsys):

@@ -30,7 +30,12 @@ def add_parser(sub) -> None:
     t.add_argument("--curriculum", default="100,200,300", help="iterations at which cube, capsule, prism join "
                                                                 "(proactive), default 100,200,300")
     t.add_argument("--reactive-policy", default=None, help="policy.pt of the reactive brain (timing learner)")
-    t.add_argument("--proactive-policy", default=None, help="policy.pt of the proactive brain (timing learner)")
+    t.add_argument("--proactive-policy", default=None,
+                   help="policy.pt of the proactive brain (timing learner; the reactive learner in the \"pipeline\" "
+                        "arena: default the shipped one)")
+    t.add_argument("--timing-policy", default=None,
+                   help="policy.pt of the timing brain (the reactive learner in the \"pipeline\" arena; default the "
+                        "shipped one)")
     t.add_argument("--max-minutes", type=float, default=None,
                    help="stop after this much wall time (then save and export as at --max-iterations)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -54,7 +59,8 @@ def run(a, error) -> int:
         error(f"--curriculum must be three increasing iterations, not {a.curriculum!r}")
     try:
         summary = train(a.learner, a.out or f"runs/{a.learner}", a.device, a.num_envs, a.seed, a.max_iterations,
-                        a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy},
+                        a.resume, a.config, a.hand, {"reactive": a.reactive_policy, "proactive": a.proactive_policy,
+                                                         "timing": a.timing_policy},
                         starts, progress=not a.no_progress, max_minutes=a.max_minutes, init=a.init,
                         fresh_optimizer=a.fresh_optimizer)
     except (CheckpointError, ValueError) as exc:

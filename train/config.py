@@ -8,6 +8,7 @@ from dataclasses import asdict, dataclass, field, fields
 from .curriculum import SAMPLING
 
 LEARNERS = ("reactive", "proactive", "timing")
+ARENAS = ("own", "pipeline")
 
 
 @dataclass
@@ -51,6 +52,10 @@ class PPOConfig:
     shape_sampling: str = "uniform"
     """Proactive: "uniform" throws the lesson's shapes equally often; "by_success" throws each the more often
     the less of it the brain held lately (train/curriculum.py)."""
+    arena: str = "own"
+    """Where the learner trains: "own", its environment; "pipeline" (the reactive learner only): inside the whole
+    pipeline, paid for the catch (warp_hand.envs.pipeline_arm), with the frozen proactive and timing brains of
+    --proactive-policy and --timing-policy (default the shipped ones)."""
     env: dict = field(default_factory=dict)
     """Overrides of the environment's settings (fields of ReactiveConfig, ProactiveConfig or TimingConfig),
     e.g. {"route_max": 0.5}; lists become tuples."""
@@ -133,6 +138,8 @@ def read_overrides(cfg: PPOConfig, path: str | None) -> tuple[PPOConfig, frozens
     if values["schedule"] not in ("fixed", "adaptive"):
         raise ValueError(f"config file {path!r}: schedule must be fixed or adaptive (rsl-rl's learning rate "
                          f"schedules), not {values['schedule']!r}")
+    if values["arena"] not in ARENAS:
+        raise ValueError(f"config file {path!r}: arena must be one of {', '.join(ARENAS)}, not {values['arena']!r}")
     if values["shape_sampling"] not in SAMPLING:
         raise ValueError(f"config file {path!r}: shape_sampling must be one of {', '.join(SAMPLING)}, "
                          f"not {values['shape_sampling']!r}")

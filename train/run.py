@@ -121,17 +121,40 @@ def _set_learning_rate(alg, lr: float) -> None:
     alg.learning_rate = lr
 
 
-def env_config_class(learner: str):
-    """The config class of a learner's environment."""
+def env_config_class(learner: str, arena: str = "own"):
+    """The config class of a learner's environment (in its arena: train/config.py's PPOConfig.arena)."""
+    from warp_hand.envs.pipeline_arm import PipelineArmConfig
     from warp_hand.envs.proactive import ProactiveConfig
     from warp_hand.envs.reactive import ReactiveConfig
     from warp_hand.envs.timing import TimingConfig
 
+    if arena == "pipeline":
+        if learner != "reactive":
+            raise ValueError(f'arena "pipeline" trains the reactive learner, not {learner}')
+        return PipelineArmConfig
     return {"reactive": ReactiveConfig, "proactive": ProactiveConfig, "timing": TimingConfig}[learner]
 
 
 def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
-             overrides: dict | None = None):
+             overrides: dict | None = None, arena: str = "own"):
+    from warp_hand.envs.proactive import ProactiveEnv
+    from warp_hand.model import HandBuilder
+
+    if arena == "pipeline":  # the reactive brain in the whole pipeline, with the frozen proactive and meta brains
+        from warp_hand.envs.pipeline_arm import PipelineArmConfig, PipelineArmEnv
+        from warp_hand.policies import PolicyError, load_brains
+
+        try:
+            _, proactive, meta = load_brains(None, hand, "trained", "trained")  # the shipped ones, unless given
+        except PolicyError as exc:
+            raise ValueError(str(exc)) from None
+        probe = HandBuilder(hand).finalize(1, "cpu")
+        if policies.get("proactive"):
+            proactive = load_proactive_policy(policies["proactive"], ProactiveEnv.obs_size(probe))
+        if policies.get("timing"):
+            meta = load_policy(policies["timing"], 12, 2, "timing")
+        return PipelineArmEnv(num_envs, proactive, meta, device,
+                              env_config(PipelineArmConfig, overrides, hand=hand, seed=seed))
     if learner == "reactive":
         from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
 
@@ -141,10 +164,8 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
 
         return ProactiveEnv(num_envs, device, env_config(ProactiveConfig, overrides, hand=hand, seed=seed,
                                                          shapes=curriculum.shapes()))
-    from warp_hand.envs.proactive import ProactiveEnv
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingConfig, TimingEnv
-    from warp_hand.model import HandBuilder
 
     if not policies.get("reactive") or not policies.get("proactive"):
         raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
@@ -177,14 +198,14 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     init_ckpt = load_checkpoint(init, learner) if init else None  # on the CPU: load_state_dict moves it
     init_meta = init_ckpt["infos"]["meta"] if init else None
     try:  # and so are the config file's env settings
-        check_settings(env_config_class(learner), cfg.env)
+        check_settings(env_config_class(learner, cfg.arena), cfg.env)
     except ValueError as exc:
         raise ValueError(f"config file {config!r}, \"env\": {exc}") from None
     if learner == "proactive" and cfg.env and cfg.env.get("handover_bank"):
         from warp_hand.envs.handover_bank import load as load_bank
 
         load_bank(cfg.env["handover_bank"])  # a bad bank is an error before anything is written
-    if learner == "reactive" and cfg.env:
+    if learner == "reactive" and cfg.arena == "own" and cfg.env:
         from warp_hand.handover_model import for_settings
 
         try:  # likewise a bonus without a model, or a bad model file
@@ -205,7 +226,7 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         hand = infos["meta"]["hand"]
     if curriculum is not None:  # the config file's choice, also on --resume
         curriculum.by_success = cfg.shape_sampling == "by_success"
-    env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env)
+    env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env, cfg.arena)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
             "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs, "world_size": size}
     torch_device = str(env.device)

@@ -236,8 +236,12 @@ class TimingEnv(BatchedVecEnv):
         if c.protime_ends_episode:
             terminated |= r_protime != 0
         in_window = self.pro_on & (self.start_dist >= c.start_window[0]) & (self.start_dist <= c.start_window[1])
+        # this tick's terms, palm contact and r_forward, for an env that pays its own rewards over the pipeline
+        # (envs.pipeline_arm); r_forward is 0 without rewards
+        self.last_terms, self.last_hit, self.last_forward = terms, hit, re_terms[:, 2]
         return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside,
-                                                                    "started_in_window": in_window})
+                                                                    "started_in_window": in_window,
+                                                                    "palm_hit": self.palm_hit.clone()})
 
     # --- internals -------------------------------------------------------------------------------
     def _sync_object_to_reactive(self) -> None:

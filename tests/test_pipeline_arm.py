@@ -1,0 +1,70 @@
+"""The reactive brain's arena in the whole pipeline (warp_hand.envs.pipeline_arm): a learner that acts as the
+shipped reactive brain reproduces the pipeline's own episodes, and is paid for its catches."""
+import numpy as np
+import pytest
+import torch
+from warp_hand.train.run import train
+
+from warp_hand.catching import catching_config
+from warp_hand.envs.pipeline_arm import PipelineArmConfig, PipelineArmEnv
+from warp_hand.envs.timing import TimingEnv
+from warp_hand.policies import load_brains
+
+
+def test_acting_as_the_reactive_brain_replays_the_pipeline_and_pays_the_catch():
+    """The same throws (seed), the shipped brains, skeleton hand: the arena's learner given the shipped reactive
+    brain's actions on the arena's observations makes the episodes that the timing environment makes with that
+    brain inside it (object path and outcome), so what the learner sees is what the pipeline's reactive brain
+    sees; each held object pays catch_bonus on the episode's last step, and only there."""
+    n, bonus = 6, 77.0
+    reactive, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
+    ref = TimingEnv(n, reactive, proactive, "cpu", catching_config(meta, hand="skeleton", seed=2, rewards=True))
+    env = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=2, catch_bonus=bonus))
+    ref.auto_reset = env.auto_reset = False
+    obs_ref = ref.get_observations()["policy"]
+    obs = env.get_observations()["policy"]
+    done_ref, done = np.zeros(n, bool), np.zeros(n, bool)
+    held_ref, held = np.zeros(n, bool), np.zeros(n, bool)
+    for _ in range(ref.max_episode_length):
+        with torch.no_grad():
+            out_ref, _, d_ref, _ = ref.step(meta(obs_ref))
+            out, _, d, extras = env.step(reactive(obs))
+        obs_ref, obs = out_ref["policy"], out["policy"]
+        d_ref, d = d_ref.numpy() & ~done_ref, d.numpy() & ~done
+        held_ref |= d_ref & ref.last_flags["held_at_end"].numpy()
+        held |= d & env.last_flags["held_at_end"].numpy()
+        np.testing.assert_allclose(env.pipeline.sim.state.obj_pos.numpy(), ref.sim.state.obj_pos.numpy(), atol=1e-6)
+        catch = extras["log"]["/reward/catch"].item() * n  # the catch term, summed over the envs
+        np.testing.assert_allclose(catch, bonus * (d & env.last_flags["held_at_end"].numpy()).sum(), rtol=1e-6)
+        done_ref |= d_ref
+        done |= d
+        if done.all():
+            break
+    assert done.all() and (done == done_ref).all()
+    np.testing.assert_array_equal(held, held_ref)
+    assert held.any() and not held.all()  # the check saw both outcomes
+
+
+def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_path):
+    """--init from a reactive run trains the reactive learner in the pipeline arena (the shipped proactive and
+    timing brains, skeleton hand); its checkpoint resumes; the arena is for the reactive learner only."""
+    base = train("reactive", str(tmp_path / "base"), num_envs=4, max_iterations=1, hand="skeleton", progress=False)
+    assert base["ppo"]["arena"] == "own"
+    cfg = tmp_path / "arena.json"
+    cfg.write_text('{"arena": "pipeline", "gamma": 0.98, "env": {"catch_bonus": 50.0}}')
+    out = tmp_path / "arm"
+    s = train("reactive", str(out), num_envs=3, max_iterations=2, config=str(cfg), hand="skeleton",
+              init=str(tmp_path / "base" / "latest.pt"), progress=False)
+    assert s["ppo"]["arena"] == "pipeline" and s["init"]["optimizer"] == "carried" and s["iterations"] == 2
+    policy = torch.jit.load(str(out / "policy.pt"))
+    assert policy(torch.zeros(2, s["obs_dim"])).shape == (2, 7)
+    r = train("reactive", str(out), num_envs=3, max_iterations=1, config=str(cfg), hand="skeleton",
+              resume=str(out / "latest.pt"), progress=False)
+    assert (r["start_iteration"], r["iterations"]) == (2, 3)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"arena": "pipeline", "env": {"route_max": 0.5}}')  # a reactive env setting, not the arena's
+    with pytest.raises(ValueError, match="route_max"):
+        train("reactive", str(tmp_path / "bad"), num_envs=2, max_iterations=1, config=str(bad), progress=False)
+    with pytest.raises(ValueError, match="reactive learner"):
+        cfg.write_text('{"arena": "pipeline"}')
+        train("proactive", str(tmp_path / "bad2"), num_envs=2, max_iterations=1, config=str(cfg), progress=False)

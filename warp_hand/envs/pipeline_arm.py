@@ -1,0 +1,143 @@
+"""The reactive (arm) brain's environment inside the whole pipeline: the arm learns from the catch itself.
+
+The reactive environment ends at the palm hit and pays for a hit that looks catchable (aim, speed, a learned
+guess of the proactive brain's outcome). Paid on a guess, the arm learned to game it (TRAINING.md sessions 25-26);
+and the shipped soft proactive brain is fitted to the hand-overs of one reactive brain, so a reactive brain trained
+apart from it loses catches even where it hits the palm as often (session 41). Here the arm acts in the timing
+environment, as `warp-hand catch` runs it (the frozen meta brain starts both brains; the frozen proactive brain
+closes the fingers; the arm goes on moving in the proactive phase), and is paid for the outcome:
+
+- while it runs, the reactive environment's step terms (r_disp, r_route, r_forward, weighted as there);
+- at its first palm hit, the reactive environment's flat hit reward: palm_hit_reward + hit_forward_bonus x
+  r_forward;
+- -1 when the object goes out of reach before the proactive brain started (r_pos);
+- catch_bonus when an inside sensor touches the object at the end of the proactive phase (the pipeline's
+  "held"; the phase ends after hold_s, or when the object is more than 24 cm from the palm once it came near).
+
+One step is one 58.8 Hz arm tick with 17 physics substeps for every env, the soft hand's layer included, so a
+step costs as much as a tick of the whole pipeline. The bonus comes about a second (60 ticks) after the hand-over:
+with Table 6.1's gamma 0.9 it is worth 0.002 of itself there, so this environment wants a gamma near 0.98
+(0.3 after 60 ticks; the config file's "gamma").
+
+Observations and actions are the reactive environment's (ReactiveEnv.obs_size(), 7), so a reactive checkpoint
+(--init) and the exported policy.pt fit both environments.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import ClassVar
+
+import torch
+
+from .common import BatchedVecEnv, step_extras
+from .reactive import ReactiveConfig, ReactiveEnv
+from .settings import HANDS, NON_NEGATIVE, POSITIVE, Limit
+from .timing import TimingEnv
+
+TERMS = ("step", "hit", "repos", "catch")
+Policy = Callable[[torch.Tensor], torch.Tensor]
+
+
+@dataclass
+class PipelineArmConfig:
+    hand: str = "soft"
+    shapes: tuple[int, ...] = (0, 1, 2, 3)
+    catch_bonus: float = 100.0
+    """Paid when the pipeline holds the object at the end of the proactive phase (an inside sensor touches)."""
+    palm_hit_reward: float = ReactiveConfig.palm_hit_reward
+    hit_forward_bonus: float = ReactiveConfig.hit_forward_bonus
+    """The first palm hit pays palm_hit_reward + hit_forward_bonus x r_forward, as in the reactive environment
+    (without its aim, speed and guess bonuses, which stood in for the catch that is paid here)."""
+    hold_s: float = 1.0
+    """The proactive phase (TimingConfig.hold_s)."""
+    seed: int = 0
+    LIMITS: ClassVar[dict[str, Limit]] = {
+        "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
+        "hit_forward_bonus": NON_NEGATIVE, "hold_s": POSITIVE, "seed": NON_NEGATIVE}
+    """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
+
+
+class PipelineArmEnv(BatchedVecEnv):
+    """num_envs whole pipelines whose arm is the learner's: step(actions (env, 7)) moves the arm by them; the
+    frozen meta brain `meta` (12 observations -> 2 actions) and proactive brain `proactive` do the rest."""
+
+    def __init__(self, num_envs: int, proactive: Policy, meta: Policy, device: str = "cpu",
+                 cfg: PipelineArmConfig | None = None):
+        from ..catching import catching_config
+
+        self.cfg = c = cfg if cfg is not None else PipelineArmConfig()
+        self.num_envs = n = num_envs
+        self.num_actions = 7
+        self.obs_dim = ReactiveEnv.obs_size()
+        self._act: torch.Tensor | None = None
+        # the pipeline as `catch` runs it (a start outside the window does not end the throw), with the step
+        # rewards computed: its r_reactive is this env's step term
+        timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True)
+        self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
+        self.meta = meta
+        self.device = p.device
+        self.max_episode_length = p.max_episode_length
+        self._steps_t = p._steps_t  # the pipeline's tick counter: rsl-rl's episode_length_buf writes into it
+        self._obs = [torch.zeros(n, self.obs_dim, device=self.device) for _ in range(2)]
+        self._observe()
+
+    def _arm(self, obs: torch.Tensor) -> torch.Tensor:
+        """The reactive brain the pipeline calls on its tick's observations: the learner's actions of this step
+        (the pipeline's observations are this env's last ones). TimingEnv's size check calls it first with 2."""
+        if self._act is None or obs.shape[0] != self.num_envs:
+            return torch.zeros(obs.shape[0], 7, device=obs.device)
+        return self._act
+
+    @property
+    def auto_reset(self) -> bool:
+        return self.pipeline.auto_reset
+
+    @auto_reset.setter
+    def auto_reset(self, value: bool) -> None:
+        self.pipeline.auto_reset = value
+
+    def set_shapes(self, shapes) -> None:
+        self.pipeline.reactive_env.set_shapes(shapes)
+
+    def step(self, actions: torch.Tensor):
+        c, p = self.cfg, self.pipeline
+        if actions.shape != (self.num_envs, 7):
+            raise ValueError(f"actions must have shape ({self.num_envs}, 7), not {tuple(actions.shape)}")
+        hit_before = p.palm_hit.clone()
+        with torch.no_grad():
+            meta_act = self.meta(p.get_observations()["policy"])
+        self._act = actions
+        try:
+            _, _, done, extras = p.step(meta_act)
+        finally:
+            self._act = None
+        timing_terms, hit = p.last_terms, p.last_hit
+        first_hit = hit & ~hit_before
+        r_step = timing_terms[:, 0]  # the reactive step terms, weighted, while the arm brain runs
+        r_hit = torch.where(first_hit, c.palm_hit_reward + c.hit_forward_bonus * p.last_forward, 0.0)
+        r_repos = timing_terms[:, 2]
+        held = p.last_flags["held_at_end"]
+        r_catch = c.catch_bonus * held.float()
+        terms = torch.stack([r_step, r_hit, r_repos, r_catch], 1)
+        reward = r_step + r_hit + r_repos + r_catch
+        time_out = extras["time_outs"]
+        if not hasattr(self, "_tallies"):
+            self._tallies = {}
+        flags = {"held_at_end": held, "palm_hit": p.last_flags["palm_hit"]}
+        out = step_extras(terms, TERMS, done, time_out, flags, self._tallies)
+        self.last_done = done.clone()
+        self.last_flags = {k: v.clone() for k, v in flags.items()}
+        self._which = 1 - self._which
+        self._observe()
+        return self.get_observations(), reward, done, out
+
+    def _reset(self, mask: torch.Tensor) -> None:
+        self.pipeline._reset(mask)
+
+    def _observe(self) -> None:
+        """The reactive brain's view of the pipeline's arm and object, as the pipeline's next tick shows it."""
+        p = self.pipeline
+        p._sync_object_to_reactive()
+        p.reactive_env._observe()
+        self._obs[self._which].copy_(p.reactive_env.get_observations()["policy"])
