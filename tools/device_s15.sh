@@ -34,6 +34,13 @@
 #            "--noise-copies 4 --noise-sigma 0.05", which needs 4x the envs: fewer GRASP_COUNT or GRASP_CANDIDATES)
 #   seeds    session 36: the whole pipeline with the trained timing brain (as `catch`), 2048 throws of each of $SEEDS
 #            (default 15 16 17), for the shipped soft brain and each run the train stage left on the warm machine
+#   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
+#            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
+#            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch.json), from
+#            $ARM_INIT (default the shipped reactive brain's actor with a sibling's critic,
+#            reports/cpu-2026-12-22-s42/checkpoints/reactive_shipped_init.pt; resumed where the warm machine has the
+#            run), then in the whole pipeline with the shipped soft and timing brains as /tmp/pol_arm (the seeds stage
+#            after it evaluates it on $SEEDS beside the shipped brains)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -131,6 +138,17 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       echo "eval $name: $(head -c 300 "$OUT/eval_$name.json")"
       pipeline_handover $name soft; pack
     done ;;
+  arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_arm for the seeds stage
+    name=arm
+    if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
+    else start=(--init "${ARM_INIT:-reports/cpu-2026-12-22-s42/checkpoints/reactive_shipped_init.pt}"); fi
+    RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
+      --config "${ARM_CFG:-train/configs/reactive_pipeline_catch.json}" --max-iterations 100000 "${start[@]}" \
+      > "$OUT/dt_$name.txt" 2>&1
+    tail -n 4 "$OUT/dt_$name.txt"
+    mkdir -p /tmp/pol_arm && cp /tmp/runs/$name/policy.pt /tmp/pol_arm/reactive.pt \
+      && cp /tmp/runs/$name/policy.json /tmp/pol_arm/reactive.json \
+      && cp assets/policies/proactive_soft.* /tmp/pol_arm/ ;;
   seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
     # shipped soft brain and each run of $ARMS that the warm machine has (pipeline_handover made its /tmp/pol_NAME)
     # (session 39: SEEDS_SHIPPED=0 leaves the shipped brain out; SEEDS_POLS="/tmp/pol_a ..." picks the runs)
