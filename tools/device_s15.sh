@@ -37,9 +37,9 @@
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch.json), from
-#            $ARM_INIT (default the shipped reactive brain's actor with a sibling's critic,
-#            reports/cpu-2026-12-22-s42/checkpoints/reactive_shipped_init.pt; resumed where the warm machine has the
-#            run), then in the whole pipeline with the shipped soft and timing brains as /tmp/pol_arm (the seeds stage
+#            $ARM_INIT (default the CPU arena run B's last checkpoint, with its optimizer state,
+#            reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md session 42; resumed where the
+#            warm machine has the run), then in the whole pipeline with the shipped soft and timing brains as /tmp/pol_arm (the seeds stage
 #            after it evaluates it on $SEEDS beside the shipped brains)
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
@@ -141,7 +141,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_arm for the seeds stage
     name=arm
     if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
-    else start=(--init "${ARM_INIT:-reports/cpu-2026-12-22-s42/checkpoints/reactive_shipped_init.pt}"); fi
+    else start=(--init "${ARM_INIT:-reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt}"); fi
     RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
       --config "${ARM_CFG:-train/configs/reactive_pipeline_catch.json}" --max-iterations 100000 "${start[@]}" \
       > "$OUT/dt_$name.txt" 2>&1
