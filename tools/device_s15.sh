@@ -39,8 +39,8 @@
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch.json), from
 #            $ARM_INIT (default the CPU arena run B's last checkpoint, with its optimizer state,
 #            reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md session 42; resumed where the
-#            warm machine has the run), then in the whole pipeline with the shipped soft and timing brains as /tmp/pol_arm (the seeds stage
-#            after it evaluates it on $SEEDS beside the shipped brains)
+#            warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds stage,
+#            which runs it on $SEEDS beside the shipped brains
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
