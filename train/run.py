@@ -135,25 +135,27 @@ def env_config_class(learner: str, arena: str = "own"):
     return {"reactive": ReactiveConfig, "proactive": ProactiveConfig, "timing": TimingConfig}[learner]
 
 
-def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
-             overrides: dict | None = None, arena: str = "own"):
+def _frozen_proactive(path: str, hand: str):
+    """A frozen proactive brain for the timing learner or the pipeline arena, checked against the hand's sizes."""
     from warp_hand.envs.proactive import ProactiveEnv
     from warp_hand.model import HandBuilder
 
+    return load_proactive_policy(path, ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu")))
+
+
+def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
+             overrides: dict | None = None, arena: str = "own"):
     if arena == "pipeline":  # the reactive brain in the whole pipeline, with the frozen proactive and meta brains
         from warp_hand.envs.pipeline_arm import PipelineArmConfig, PipelineArmEnv
-        from warp_hand.policies import PolicyError, load_brains
+        from warp_hand.policies import PolicyError, policy_file
 
-        try:
-            _, proactive, meta = load_brains(None, hand, "trained", "trained")  # the shipped ones, unless given
+        try:  # the shipped ones, unless given
+            proactive_path = policies.get("proactive") or str(policy_file(None, f"proactive_{hand}"))
+            timing_path = policies.get("timing") or str(policy_file(None, "timing"))
         except PolicyError as exc:
             raise ValueError(str(exc)) from None
-        probe = HandBuilder(hand).finalize(1, "cpu")
-        if policies.get("proactive"):
-            proactive = load_proactive_policy(policies["proactive"], ProactiveEnv.obs_size(probe))
-        if policies.get("timing"):
-            meta = load_policy(policies["timing"], 12, 2, "timing")
-        return PipelineArmEnv(num_envs, proactive, meta, device,
+        return PipelineArmEnv(num_envs, _frozen_proactive(proactive_path, hand),
+                              load_policy(timing_path, 12, 2, "timing"), device,
                               env_config(PipelineArmConfig, overrides, hand=hand, seed=seed))
     if learner == "reactive":
         from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
@@ -169,9 +171,8 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
 
     if not policies.get("reactive") or not policies.get("proactive"):
         raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
-    probe = HandBuilder(hand).finalize(1, "cpu")
     reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
-    proactive = load_proactive_policy(policies["proactive"], ProactiveEnv.obs_size(probe))
+    proactive = _frozen_proactive(policies["proactive"], hand)
     return TimingEnv(num_envs, reactive, proactive, device, env_config(TimingConfig, overrides, hand=hand, seed=seed))
 
 

@@ -80,6 +80,7 @@ class PipelineArmEnv(BatchedVecEnv):
         self.max_episode_length = p.max_episode_length
         self._steps_t = p._steps_t  # the pipeline's tick counter: rsl-rl's episode_length_buf writes into it
         self._obs = [torch.zeros(n, self.obs_dim, device=self.device) for _ in range(2)]
+        self._tallies = {}
         self._observe()
 
     def _arm(self, obs: torch.Tensor) -> torch.Tensor:
@@ -104,7 +105,6 @@ class PipelineArmEnv(BatchedVecEnv):
         c, p = self.cfg, self.pipeline
         if actions.shape != (self.num_envs, 7):
             raise ValueError(f"actions must have shape ({self.num_envs}, 7), not {tuple(actions.shape)}")
-        hit_before = p.palm_hit.clone()
         with torch.no_grad():
             meta_act = self.meta(p.get_observations()["policy"])
         self._act = actions
@@ -112,22 +112,17 @@ class PipelineArmEnv(BatchedVecEnv):
             _, _, done, extras = p.step(meta_act)
         finally:
             self._act = None
-        timing_terms, hit = p.last_terms, p.last_hit
-        first_hit = hit & ~hit_before
-        r_step = timing_terms[:, 0]  # the reactive step terms, weighted, while the arm brain runs
-        r_hit = torch.where(first_hit, c.palm_hit_reward + c.hit_forward_bonus * p.last_forward, 0.0)
-        r_repos = timing_terms[:, 2]
+        r_step = p.last_terms[:, 0]  # the reactive step terms, weighted, while the arm brain runs
+        r_hit = torch.where(p.last_first_hit, c.palm_hit_reward + c.hit_forward_bonus * p.last_forward, 0.0)
+        r_repos = p.last_terms[:, 2]
         held = p.last_flags["held_at_end"]
         r_catch = c.catch_bonus * held.float()
         terms = torch.stack([r_step, r_hit, r_repos, r_catch], 1)
         reward = r_step + r_hit + r_repos + r_catch
-        time_out = extras["time_outs"]
-        if not hasattr(self, "_tallies"):
-            self._tallies = {}
-        flags = {"held_at_end": held, "palm_hit": p.last_flags["palm_hit"]}
-        out = step_extras(terms, TERMS, done, time_out, flags, self._tallies)
-        self.last_done = done.clone()
-        self.last_flags = {k: v.clone() for k, v in flags.items()}
+        # the pipeline's flags of this step, its own tensors (new each step): shared, not copied
+        self.last_flags = {"held_at_end": held, "palm_hit": p.last_flags["palm_hit"]}
+        out = step_extras(terms, TERMS, done, extras["time_outs"], self.last_flags, self._tallies)
+        self.last_done = p.last_done
         self._which = 1 - self._which
         self._observe()
         return self.get_observations(), reward, done, out

@@ -218,6 +218,7 @@ class TimingEnv(BatchedVecEnv):
             re_terms[:, 3], re_terms[:, 4] = r_hit, r_pos
             r_re = r_pro = torch.zeros_like(r_hit)
         hit = re_terms[:, 3] > 0
+        first_hit = hit & ~self.palm_hit
         self.palm_hit |= hit
         r_protime = torch.where(hit & ~self.pro_on, -c.late_start_penalty, r_protime)
         r_repos = torch.where(self.pro_on, torch.zeros_like(r_re), re_terms[:, 4])
@@ -236,12 +237,12 @@ class TimingEnv(BatchedVecEnv):
         if c.protime_ends_episode:
             terminated |= r_protime != 0
         in_window = self.pro_on & (self.start_dist >= c.start_window[0]) & (self.start_dist <= c.start_window[1])
-        # this tick's terms, palm contact and r_forward, for an env that pays its own rewards over the pipeline
-        # (envs.pipeline_arm); r_forward is 0 without rewards
-        self.last_terms, self.last_hit, self.last_forward = terms, hit, re_terms[:, 2]
+        # this tick's terms, the episode's first palm contact and r_forward, for an env that pays its own rewards
+        # over the pipeline (envs.pipeline_arm); r_forward is 0 without rewards
+        self.last_terms, self.last_first_hit, self.last_forward = terms, first_hit, re_terms[:, 2]
         return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside,
                                                                     "started_in_window": in_window,
-                                                                    "palm_hit": self.palm_hit.clone()})
+                                                                    "palm_hit": self.palm_hit})
 
     # --- internals -------------------------------------------------------------------------------
     def _sync_object_to_reactive(self) -> None:
