@@ -386,6 +386,35 @@ def test_max_noise_std_caps_the_exploration_noise_of_an_init_run(trained, tmp_pa
         load_overrides(default_config("proactive"), str(bad))
 
 
+def test_freeze_obs_normalizer_keeps_the_init_checkpoints_statistics(trained, tmp_path):
+    """freeze_obs_normalizer: the actor's normalizer of an --init run (and of its --resume) is the checkpoint's,
+    bit for bit, while the critic's goes on learning; without it the actor's moves too. Without a checkpoint to
+    keep it is an error."""
+    root, _ = trained
+    ckpt = str(root / "reactive" / "latest.pt")
+    src = torch.load(ckpt, weights_only=False)
+    keys = [k for k in src["actor_state_dict"] if k.startswith("obs_normalizer.")]
+    assert {"obs_normalizer._mean", "obs_normalizer._var", "obs_normalizer.count"} <= set(keys)
+    changed = {}
+    for freeze in (True, False):
+        cfg = tmp_path / f"f{freeze}.json"
+        cfg.write_text(json.dumps({"freeze_obs_normalizer": freeze}))
+        out = tmp_path / f"run{freeze}"
+        train("reactive", str(out), num_envs=4, max_iterations=2, init=ckpt, config=str(cfg), progress=False)
+        if freeze:  # and resumed: still the checkpoint's
+            train("reactive", str(out), num_envs=4, max_iterations=3, resume=str(out / "latest.pt"),
+                  config=str(cfg), progress=False)
+        new = torch.load(str(out / "latest.pt"), weights_only=False)
+        changed[freeze] = [k for k in keys if not torch.equal(new["actor_state_dict"][k], src["actor_state_dict"][k])]
+        critic = [k for k in keys if not torch.equal(new["critic_state_dict"][k], src["critic_state_dict"][k])]
+        assert critic == keys
+    assert changed == {True: [], False: keys}
+    cfg = tmp_path / "fTrue.json"
+    with pytest.raises(ValueError, match="--init or --resume"):
+        train("reactive", str(tmp_path / "none"), num_envs=4, max_iterations=1, config=str(cfg), progress=False)
+    assert not (tmp_path / "none").exists()
+
+
 def test_an_exported_policy_becomes_an_init_checkpoint(trained, tmp_path):
     """tools/checkpoint_from_policy.py: the exported policy's actor (normalizer and MLP) comes back as the
     checkpoint's actor, the std as given, the critic the donor's; training then starts from it."""

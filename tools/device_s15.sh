@@ -143,7 +143,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
     else start=(--init "${ARM_INIT:-reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt}"); fi
     RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
-      --config "${ARM_CFG:-train/configs/reactive_pipeline_catch.json}" --max-iterations 100000 "${start[@]}" \
+      --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
       > "$OUT/dt_$name.txt" 2>&1
     tail -n 4 "$OUT/dt_$name.txt"
     mkdir -p /tmp/pol_arm && cp /tmp/runs/$name/policy.pt /tmp/pol_arm/reactive.pt \

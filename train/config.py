@@ -26,6 +26,13 @@ class PPOConfig:
     entropy_coef: float = 0.01
     """Table 6.1's beta: 0.01 proactive, 0.001 reactive, 0.01 timing."""
     obs_normalization: bool = True
+    freeze_obs_normalizer: bool = False
+    """True: the actor's observation normalizer keeps the statistics its --init or --resume checkpoint brought
+    (rsl-rl's would otherwise go on averaging every observation of this run into them). For a brain carried
+    into another arena: its actions are a function of the normalized observations, so a normalizer fitted anew
+    to another distribution changes the policy whatever the learning rate (session 43: the shipped-level arm,
+    trained in the pipeline arena at learning rate 0 for 26M env-steps, fell from 60% to 27% of seed 5's
+    throws by its normalizer alone). The critic's normalizer still adapts."""
     init_noise_std: float = 1.0
     """Initial standard deviation of the Gaussian actions (rsl-rl's init_std)."""
     max_noise_std: float = 0.0

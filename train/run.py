@@ -121,6 +121,13 @@ def _set_learning_rate(alg, lr: float) -> None:
     alg.learning_rate = lr
 
 
+def _freeze_actor_normalizer(actor) -> None:
+    """Stop the actor's observation normalizer where its loaded statistics stand (PPOConfig.freeze_obs_normalizer):
+    rsl-rl's EmpiricalNormalization learns only until its count reaches `until`."""
+    norm = actor.obs_normalizer
+    norm.until = int(norm.count.item())
+
+
 def env_config_class(learner: str, arena: str = "own"):
     """The config class of a learner's environment (in its arena: train/config.py's PPOConfig.arena)."""
     from warp_hand.envs.pipeline_arm import PipelineArmConfig
@@ -194,6 +201,11 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
         progress = progress and rank == 0
     if resume and init:
         raise ValueError("give --resume (continue a run) or --init (start a new run from its weights), not both")
+    if cfg.freeze_obs_normalizer and not (resume or init):
+        raise ValueError(f"config file {config!r}: freeze_obs_normalizer keeps the statistics of a checkpoint: "
+                         "give --init or --resume")
+    if cfg.freeze_obs_normalizer and not cfg.obs_normalization:
+        raise ValueError(f"config file {config!r}: freeze_obs_normalizer needs obs_normalization")
     # the checkpoints are checked before anything is written or built
     infos = read_checkpoint(resume, learner) if resume else None
     init_ckpt = load_checkpoint(init, learner) if init else None  # on the CPU: load_state_dict moves it
@@ -258,6 +270,8 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
             print(f"note: --init starts the shape curriculum afresh: shapes {list(curriculum.shapes())} until "
                   f"iteration {curriculum.starts[curriculum.lesson]}; --curriculum 0,0,0 trains on every shape from "
                   "the start", file=sys.stderr)
+    if cfg.freeze_obs_normalizer:
+        _freeze_actor_normalizer(runner.alg.actor)
     start_it = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
     steps_per_it = cfg.num_steps_per_env * num_envs
     bar = None
