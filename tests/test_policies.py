@@ -4,6 +4,7 @@ import json
 
 import pytest
 from warp_hand.train.evaluate import evaluate
+from warp_hand.train.policy_file import trained_env
 
 from warp_hand.policies import shipped_dir
 
@@ -26,7 +27,7 @@ def test_shipped_policy_runs_in_its_environment(name):
     policies = {k: str(shipped_dir() / f"{k}.pt") for k in ("reactive",)}
     policies["proactive"] = str(shipped_dir() / f"proactive_{meta['hand']}.pt")
     res = evaluate(learner, str(shipped_dir() / f"{name}.pt"), num_envs=64, episodes=64, hand=meta["hand"],
-                   seed=7, env_overrides=meta["ppo"].get("env"), policies=policies)
+                   seed=7, env_overrides=trained_env(str(shipped_dir() / f"{name}.pt")), policies=policies)
     assert res["episodes"] == 64
     if learner == "reactive":  # TRAINING.md: 94.8% on 4096 throws; 64 throws leave room for chance
         assert res["success"] > 0.8, res
@@ -34,6 +35,17 @@ def test_shipped_policy_runs_in_its_environment(name):
         assert res["success"] > 0.35, res
     if name == "proactive_soft":  # TRAINING.md: 38.1% of the 509 held-out recorded hand-overs (the brain before: 38.9%)
         assert res["success"] > 0.04, res
+
+
+def test_a_brain_trained_in_the_pipeline_arena_meets_its_own_environment_with_the_defaults(tmp_path):
+    """trained_env: the "env" of a brain whose last run was in the pipeline arena holds the arena's settings
+    (catch_bonus), which its own reactive environment does not know; the reactive env's own are given as before."""
+    for arena, env, expected in (("pipeline", {"catch_bonus": 100.0}, {}),
+                                 ("own", {"hit_aim_bonus": 40.0}, {"hit_aim_bonus": 40.0}),
+                                 (None, {"hit_aim_bonus": 40.0}, {"hit_aim_bonus": 40.0})):  # before the arena field
+        ppo = {"env": env} if arena is None else {"arena": arena, "env": env}
+        (tmp_path / "b.json").write_text(json.dumps({"learner": "reactive", "ppo": ppo}))
+        assert trained_env(str(tmp_path / "b.pt")) == expected
 
 
 def test_heuristic_meta_starts_at_the_far_end_of_the_proactive_brains_training_distances(tmp_path):

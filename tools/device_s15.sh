@@ -36,11 +36,13 @@
 #            (default 15 16 17), for the shipped soft brain and each run the train stage left on the warm machine
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
-#            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch.json), from
-#            $ARM_INIT (default the CPU arena run B's last checkpoint, with its optimizer state,
-#            reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md session 42; resumed where the
-#            warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds stage,
-#            which runs it on $SEEDS beside the shipped brains
+#            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch_frozen.json:
+#            session 43, the actor's observation normalizer kept as the checkpoint brought it), from $ARM_INIT
+#            (default session 43's frozen-normalizer run after 200 GPU iterations, with its optimizer state,
+#            reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt; session 42's start was the CPU run
+#            B's reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md sessions 42-43; resumed
+#            where the warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds
+#            stage, which runs it on $SEEDS beside the shipped brains
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -141,7 +143,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_arm for the seeds stage
     name=arm
     if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
-    else start=(--init "${ARM_INIT:-reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt}"); fi
+    else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt}"); fi
     RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
       --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
       > "$OUT/dt_$name.txt" 2>&1

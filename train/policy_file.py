@@ -52,9 +52,14 @@ def load_proactive_policy(path: str, obs_dim: int):
 
 def trained_env(path: str) -> dict:
     """The env overrides a policy file was trained with: the "env" of the JSON `warp-hand train` wrote beside it
-    (policy.pt -> policy.json, shipped NAME.pt -> NAME.json); {} where there is none."""
+    (policy.pt -> policy.json, shipped NAME.pt -> NAME.json); {} where there is none, and for a brain whose last
+    training was in another arena than its own environment (PPOConfig.arena "pipeline": those are the pipeline
+    arena's settings, not its environment's, which it then meets with the defaults)."""
     meta = Path(path).with_suffix(".json")
     try:
-        return dict(json.loads(meta.read_text())["ppo"].get("env") or {})
-    except (OSError, ValueError, KeyError, TypeError):
+        ppo = json.loads(meta.read_text())["ppo"]
+        if ppo.get("arena", "own") != "own":
+            return {}
+        return dict(ppo.get("env") or {})
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
         return {}
