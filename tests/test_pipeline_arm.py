@@ -15,11 +15,12 @@ def test_acting_as_the_reactive_brain_replays_the_pipeline_and_pays_the_catch():
     """The same throws (seed), the shipped brains, skeleton hand: the arena's learner given the shipped reactive
     brain's actions on the arena's observations makes the episodes that the timing environment makes with that
     brain inside it (object path and outcome), so what the learner sees is what the pipeline's reactive brain
-    sees; each held object pays catch_bonus on the episode's last step, and only there."""
+    sees; each held object pays catch_bonus where its episode has ended, and only there (seed 6: session 43's
+    reactive brain catches 2 of these 6 throws with the skeleton hand; at seed 2 it catches none)."""
     n, bonus = 6, 77.0
     reactive, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
-    ref = TimingEnv(n, reactive, proactive, "cpu", catching_config(meta, hand="skeleton", seed=2, rewards=True))
-    env = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=2, catch_bonus=bonus))
+    ref = TimingEnv(n, reactive, proactive, "cpu", catching_config(meta, hand="skeleton", seed=6, rewards=True))
+    env = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=6, catch_bonus=bonus))
     ref.auto_reset = env.auto_reset = False
     obs_ref = ref.get_observations()["policy"]
     obs = env.get_observations()["policy"]
@@ -30,12 +31,14 @@ def test_acting_as_the_reactive_brain_replays_the_pipeline_and_pays_the_catch():
             out_ref, _, d_ref, _ = ref.step(meta(obs_ref))
             out, _, d, extras = env.step(reactive(obs))
         obs_ref, obs = out_ref["policy"], out["policy"]
+        ended = d.numpy().copy()  # with auto_reset off an env stays done, and held, until the loop ends
         d_ref, d = d_ref.numpy() & ~done_ref, d.numpy() & ~done
         held_ref |= d_ref & ref.last_flags["held_at_end"].numpy()
         held |= d & env.last_flags["held_at_end"].numpy()
         np.testing.assert_allclose(env.pipeline.sim.state.obj_pos.numpy(), ref.sim.state.obj_pos.numpy(), atol=1e-6)
         catch = extras["log"]["/reward/catch"].item() * n  # the catch term, summed over the envs
-        np.testing.assert_allclose(catch, bonus * (d & env.last_flags["held_at_end"].numpy()).sum(), rtol=1e-6)
+        # paid where the episode has ended held: once in training (auto_reset), each step here after the end
+        np.testing.assert_allclose(catch, bonus * (ended & env.last_flags["held_at_end"].numpy()).sum(), rtol=1e-6)
         done_ref |= d_ref
         done |= d
         if done.all():
