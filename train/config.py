@@ -147,6 +147,8 @@ def read_overrides(cfg: PPOConfig, path: str | None) -> tuple[PPOConfig, frozens
                          f"schedules), not {values['schedule']!r}")
     if values["arena"] not in ARENAS:
         raise ValueError(f"config file {path!r}: arena must be one of {', '.join(ARENAS)}, not {values['arena']!r}")
+    if values["freeze_obs_normalizer"] and not values["obs_normalization"]:
+        raise ValueError(f"config file {path!r}: freeze_obs_normalizer needs obs_normalization")
     if values["shape_sampling"] not in SAMPLING:
         raise ValueError(f"config file {path!r}: shape_sampling must be one of {', '.join(SAMPLING)}, "
                          f"not {values['shape_sampling']!r}")

@@ -204,8 +204,6 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     if cfg.freeze_obs_normalizer and not (resume or init):
         raise ValueError(f"config file {config!r}: freeze_obs_normalizer keeps the statistics of a checkpoint: "
                          "give --init or --resume")
-    if cfg.freeze_obs_normalizer and not cfg.obs_normalization:
-        raise ValueError(f"config file {config!r}: freeze_obs_normalizer needs obs_normalization")
     # the checkpoints are checked before anything is written or built
     infos = read_checkpoint(resume, learner) if resume else None
     init_ckpt = load_checkpoint(init, learner) if init else None  # on the CPU: load_state_dict moves it
