@@ -43,6 +43,14 @@
 #            B's reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md sessions 42-43; resumed
 #            where the warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds
 #            stage, which runs it on $SEEDS beside the shipped brains
+#   bank     session 45: new hand-over banks of the shipped brains as `catch` runs them (the trained timing brain),
+#            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
+#            assets/handover/pipeline_s45_sSEED.npz (what train/configs/proactive_bank_path_s45.json trains on) and
+#            copied to $OUT/banks/
+#   timing   session 45: the timing brain retrained with the shipped reactive and soft brains (session 26's recipe,
+#            timing_distance_terminal_late2.json) at $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the
+#            background: a train stage after it in the same call runs beside it and waits for it; leaves /tmp/pol_timing
+#            (it, with the shipped reactive and soft brains) for the seeds stage
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -151,6 +159,24 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     mkdir -p /tmp/pol_arm && cp /tmp/runs/$name/policy.pt /tmp/pol_arm/reactive.pt \
       && cp /tmp/runs/$name/policy.json /tmp/pol_arm/reactive.json \
       && cp assets/policies/proactive_soft.* /tmp/pol_arm/ ;;
+  bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
+    mkdir -p "$OUT/banks"
+    for s in ${BANK_SEEDS:-26}; do
+      f=assets/handover/pipeline_s45_s$s.npz
+      timeout 120 python -m warp_hand.handover --throws "${BANK_THROWS:-2048}" --hand soft --device cuda --meta trained \
+        --seed $s --record "$f" > "$OUT/banks/bank_s$s.json" 2> "$OUT/banks/bank_s$s.err"
+      echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"
+      cp "$f" "$OUT/banks/"
+    done ;;
+  timing)  # session 45: in the background; the next stage's `wait` (train) or the end of the script waits for it
+    mkdir -p /tmp/pol_timing && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_timing/
+    ( RUN=timing bash tools/device_train.sh "${MINUTES:-6}" timing --hand soft --num-envs "${TIMING_ENVS:-4096}" \
+        --seed 0 --config train/configs/timing_distance_terminal_late2.json --max-iterations 100000 \
+        --reactive-policy assets/policies/reactive.pt --proactive-policy assets/policies/proactive_soft.pt \
+        > "$OUT/dt_timing.txt" 2>&1
+      cp /tmp/runs/timing/policy.pt /tmp/pol_timing/timing.pt && cp /tmp/runs/timing/policy.json /tmp/pol_timing/timing.json
+    ) &
+    continue ;;  # no pack: the run is still going
   seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
     # shipped soft brain and each run of $ARMS that the warm machine has (pipeline_handover made its /tmp/pol_NAME)
     # (session 39: SEEDS_SHIPPED=0 leaves the shipped brain out; SEEDS_POLS="/tmp/pol_a ..." picks the runs)
@@ -159,7 +185,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     fi
     for pol in ${SEEDS_POLS:-/tmp/pol_*}; do
       [ "${SEEDS_SHIPPED:-1}" = 0 ] && [ "$pol" = /tmp/pol_shipped ] && continue  # an earlier call's copy
-      cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}
+      [ "$pol" = /tmp/pol_timing ] || cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}  # pol_timing: its own
       for s in ${SEEDS:-15 16 17}; do
         timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
           --policies "$pol" > "$OUT/seeds_${n}_s$s.json" 2> "$OUT/seeds_${n}_s$s.err"
@@ -169,3 +195,4 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   esac
   pack
 done
+wait; pack  # a timing stage's run, where no train stage waited for it
