@@ -187,6 +187,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
     # shipped soft brain and each run of $ARMS that the warm machine has (pipeline_handover made its /tmp/pol_NAME)
     # (session 39: SEEDS_SHIPPED=0 leaves the shipped brain out; SEEDS_POLS="/tmp/pol_a ..." picks the runs)
+    wait  # a timing stage's run in the background
     if [ "${SEEDS_SHIPPED:-1}" != 0 ]; then
       mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
     fi
