@@ -49,7 +49,7 @@
 #            copied to $OUT/banks/
 #   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at $TIMING_ENVS envs
 #            (default 4096) for $MINUTES minutes, in the background: a train stage after it in the same call runs beside
-#            it and waits for it; leaves /tmp/pol_timing (it, with the shipped reactive and soft brains) for the seeds
+#            it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the shipped reactive and soft brains) for the seeds
 #            stage. Config $TIMING_CFG (default timing_distance_terminal_late2_ft.json: session 26's recipe at learning
 #            rate 1e-4 with the actor's normalizer frozen), from $TIMING_INIT (default the shipped brain's actor with a
 #            fresh critic, reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt; "none": from scratch, with
@@ -172,7 +172,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"
       cp "$f" "$OUT/banks/"
     done ;;
-  timing)  # session 45: in the background; the next stage's `wait` (train) or the end of the script waits for it
+  timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
     mkdir -p /tmp/pol_timing && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_timing/
     ti=${TIMING_INIT:-reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt}
     if [ -f /tmp/runs/timing/latest.pt ]; then tstart=(--resume /tmp/runs/timing/latest.pt)
