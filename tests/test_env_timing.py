@@ -43,6 +43,13 @@ def test_starting_the_proactive_brain_far_away_is_penalised():
     env = make(protime_ends_episode=False)
     _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))
     assert not done.any() and extras["log"]["/reward/protime"] == -1.0 and bool(env.pro_on.all())
+    # window_penalty 0 (paid for the catch alone): the far start costs nothing, and the throw goes on
+    env = make(protime_ends_episode=False, window_penalty=0.0)
+    _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))
+    assert not done.any() and extras["log"]["/reward/protime"] == 0.0 and bool(env.pro_on.all())
+    env = make(window_penalty=0.5)
+    _, rew, done, extras = env.step(torch.tensor([[1.0, 1.0]] * 4))
+    assert done.all() and extras["log"]["/reward/protime"] == -0.5
 
 
 def test_a_hit_before_the_proactive_brain_started_costs_the_late_start_penalty():

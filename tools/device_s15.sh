@@ -47,14 +47,17 @@
 #            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
 #            assets/handover/pipeline_s45_sSEED.npz (what train/configs/proactive_bank_path_s45.json trains on) and
 #            copied to $OUT/banks/
-#   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at $TIMING_ENVS envs
-#            (default 4096) for $MINUTES minutes, in the background: a train stage after it in the same call runs beside
-#            it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the shipped reactive and soft brains) for the seeds
-#            stage. Config $TIMING_CFG (default timing_distance_terminal_late2_ft.json: session 26's recipe at learning
-#            rate 1e-4 with the actor's normalizer frozen), from $TIMING_INIT (default the shipped brain's actor with a
-#            fresh critic, reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt; "none": from scratch, with
-#            TIMING_CFG=train/configs/timing_distance_terminal_late2.json as session 45 ran it); resumed where the warm
-#            machine has the run
+#   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at
+#            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
+#            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
+#            shipped reactive and soft brains) for the seeds stage. Config $TIMING_CFG (default timing_catch_ft.json:
+#            session 26's recipe at learning rate 1e-4 with the actor's normalizer frozen, paid for the catch: no
+#            window penalty, a far start does not end the throw; session 45 ran
+#            timing_distance_terminal_late2_ft.json, the same with the thesis's window), from $TIMING_INIT (default
+#            the shipped brain's actor with a fresh critic,
+#            reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt; "none": from scratch, with
+#            TIMING_CFG=train/configs/timing_distance_terminal_late2.json as session 45 ran it); resumed where the
+#            warm machine has the run
 #   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
@@ -178,7 +181,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     if [ -f /tmp/runs/timing/latest.pt ]; then tstart=(--resume /tmp/runs/timing/latest.pt)
     elif [ "$ti" = none ]; then tstart=(); else tstart=(--init "$ti"); fi
     ( RUN=timing bash tools/device_train.sh "${MINUTES:-6}" timing --hand soft --num-envs "${TIMING_ENVS:-4096}" \
-        --seed 0 --config "${TIMING_CFG:-train/configs/timing_distance_terminal_late2_ft.json}" --max-iterations 100000 \
+        --seed 0 --config "${TIMING_CFG:-train/configs/timing_catch_ft.json}" --max-iterations 100000 \
         --reactive-policy assets/policies/reactive.pt --proactive-policy assets/policies/proactive_soft.pt "${tstart[@]}" \
         > "$OUT/dt_timing.txt" 2>&1
       cp /tmp/runs/timing/policy.pt /tmp/pol_timing/timing.pt && cp /tmp/runs/timing/policy.json /tmp/pol_timing/timing.json

@@ -83,6 +83,11 @@ class TimingConfig:
     outside the window). With a proactive brain that holds a few percent, starting pays about -0.9 on average
     (r_prosteady) against -1 for never starting, too little for the timing learner to start on every throw; a
     larger penalty makes a late start cost more than a start that fails."""
+    window_penalty: float = 1.0
+    """r_protime for a start outside start_window (the thesis: -1). With protime_ends_episode False, 0 pays the
+    timing learner for the catch alone (r_prosteady) and the late start: session 45's learner, trained on from the
+    shipped brain with the thesis's -1, moved its starts into 16-24 cm and the pipeline caught less, as it does
+    with the heuristic's 28 cm against 24 (TRAINING.md sessions 37 and 45)."""
     protime_ends_episode: bool = True
     """r_protime is terminal, as in the thesis's timing learner. False (the catching animation, `warp-hand
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
@@ -95,7 +100,7 @@ class TimingConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
-        "late_start_penalty": NON_NEGATIVE,
+        "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE,
         "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -169,7 +174,8 @@ class TimingEnv(BatchedVecEnv):
             starting = (dist < named) & ~self.pro_on
         else:
             starting = (actions[:, 1] > 0) & ~self.pro_on
-        r_protime = torch.where(starting & ((dist < c.start_window[0]) | (dist > c.start_window[1])), -1.0, 0.0)
+        r_protime = torch.where(starting & ((dist < c.start_window[0]) | (dist > c.start_window[1])),
+                                -c.window_penalty, 0.0)
         self.re_on |= actions[:, 0] > 0
         self.pro_on |= starting
         self.start_dist = torch.where(starting, dist, self.start_dist)
