@@ -105,3 +105,20 @@ def test_command_line_errors_are_one_line_and_exit_2(tmp_path, capsys):
         with pytest.raises(SystemExit) as e:
             main(argv)
         assert e.value.code == 2 and msg in capsys.readouterr().err
+
+
+def test_record_keeps_stdout_one_json_document(tmp_path, capsys):
+    """With --record the summary is still the whole of stdout (a script reads it with json.loads); the line about
+    the written bank goes to stderr."""
+    import json
+
+    from warp_hand.envs.handover_bank import HandoverBank
+    from warp_hand.handover import main
+
+    out = tmp_path / "bank.npz"
+    code = main(["--throws", "2", "--hand", "skeleton", "--seed", "5", "--record", str(out)])
+    io = capsys.readouterr()
+    summary = json.loads(io.out)
+    assert code == 0 and summary["proactive_started"] >= 1, "the test needs a throw whose proactive brain started"
+    assert f"{summary['proactive_started']} hand-overs written to {out}" in io.err
+    assert HandoverBank(str(out), 4, "cpu").size == summary["proactive_started"]

@@ -172,7 +172,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       f=assets/handover/pipeline_s45_s$s.npz
       timeout 120 python -m warp_hand.handover --throws "${BANK_THROWS:-2048}" --hand soft --device cuda --meta trained \
         --seed $s --record "$f" > "$OUT/banks/bank_s$s.json" 2> "$OUT/banks/bank_s$s.err"
-      echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"
+      echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"  # the count: stderr
       cp "$f" "$OUT/banks/"
     done ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it

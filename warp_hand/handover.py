@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 import numpy as np
 import torch
@@ -216,10 +217,10 @@ def main(argv=None) -> int:
     if a.record:
         entries = bank_entries(m)
         if not len(entries["shape"]):
-            print(f"no proactive brain started: {a.record} not written")
+            print(f"no proactive brain started: {a.record} not written", file=sys.stderr)
             return 1
         handover_bank.save(a.record, entries)
-        print(f"{len(entries['shape'])} hand-overs written to {a.record}")
+        print(f"{len(entries['shape'])} hand-overs written to {a.record}", file=sys.stderr)  # stdout: one JSON
     return 0
 
 
