@@ -45,8 +45,9 @@
 #            stage, which runs it on $SEEDS beside the shipped brains
 #   bank     session 45: new hand-over banks of the shipped brains as `catch` runs them (the trained timing brain),
 #            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
-#            assets/handover/pipeline_s45_sSEED.npz (what train/configs/proactive_bank_path_s45.json trains on) and
-#            copied to $OUT/banks/
+#            assets/handover/pipeline_s45_sSEED.npz and copied to $OUT/banks/; what
+#            reports/gpu-2026-12-22-s45/proactive_bank_path_s45_config.json trains on, in the same call only (the
+#            checkout is sent afresh with every call)
 #   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
 #            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
