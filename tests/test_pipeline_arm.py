@@ -64,6 +64,7 @@ def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_pa
     r = train("reactive", str(out), num_envs=3, max_iterations=1, config=str(cfg), hand="skeleton",
               resume=str(out / "latest.pt"), progress=False)
     assert (r["start_iteration"], r["iterations"]) == (2, 3)
+    assert r["resumed_from"] == str(out / "latest.pt") and r["init"] == s["init"]  # the --init survives a resume
     bad = tmp_path / "bad.json"
     bad.write_text('{"arena": "pipeline", "env": {"route_max": 0.5}}')  # a reactive env setting, not the arena's
     with pytest.raises(ValueError, match="route_max"):

@@ -240,6 +240,10 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env, cfg.arena)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
             "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs, "world_size": size}
+    if resume:  # where the run came from: the checkpoint resumed, and the --init its first segment started from
+        meta["resumed_from"] = str(resume)
+        if "init" in infos["meta"]:
+            meta["init"] = infos["meta"]["init"]
     torch_device = str(env.device)
     runner = Runner(env, cfg.rsl_rl(), log_dir=str(out_dir), device=torch_device)
     runner.meta, runner.curriculum = meta, curriculum
