@@ -13,12 +13,15 @@
 #            (session 40: --init carries a full checkpoint's optimizer state, e.g. OUT/latest.pt's, so the default
 #            INIT has it; a checkpoint without it starts Adam afresh, whose first steps cost held catches)
 #            (ARMS="name:config:init ...";
-#            default: the shipped soft brain's checkpoint ($INIT; session 40's, reports/gpu-2026-12-22-s40/
-#            checkpoints/proactive_soft_ent0_4096_613.pt, with its optimizer; session 39 had gpu-2026-12-21-s39's
-#            _1340.pt, sessions 37-38 gpu-2026-12-21-s37's _362_332.pt, sessions 34-36 gpu-2026-12-21-s34's _346.pt,
-#            sessions 24-33 gpu-2026-12-20's _230.pt; the last three are in git history only, their folders' README),
-#            trained further on the recorded hand-overs with the wrist on its recorded path at learning rate 1e-4 on
-#            its own three banks with no entropy bonus (its own recipe, proactive_bank_path_cur_ent0.json)), then each
+#            default: the shipped soft brain's checkpoint ($INIT; session 46's, reports/gpu-2026-12-22-s46/
+#            checkpoints/proactive_soft_s46_4096_1025.pt, with its optimizer; sessions 40-45 had gpu-2026-12-22-s40's
+#            _613.pt, session 39 gpu-2026-12-21-s39's _1340.pt, sessions 37-38 gpu-2026-12-21-s37's _362_332.pt,
+#            sessions 34-36 gpu-2026-12-21-s34's _346.pt, sessions 24-33 gpu-2026-12-20's _230.pt; all but s39's are
+#            in git history only, their folders' README), trained further on recorded hand-overs with the wrist on
+#            its recorded path at learning rate 1e-4 with no entropy bonus on its own four banks (session 46's
+#            recipe, proactive_bank_path_s46.json: the bank stage's seeds 30-33 of the brains shipped before it; a
+#            next round records new banks of the brains shipped now first, with other BANK_SEEDS, and names them in
+#            a config of its own)), then each
 #            evaluated on the 509 held-out hand-overs (pipeline_path_s5.npz, in order, the wrist on its path) and in
 #            the whole pipeline (the heuristic meta brain starts it at the far end of its training distances)
 #   lanes    session 25: the object solve's lanes (WARP_HAND_OBJECT_LANES, each of $LANES, default "32 64") against
@@ -59,7 +62,8 @@
 #            reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt; "none": from scratch, with
 #            TIMING_CFG=train/configs/timing_distance_terminal_late2.json as session 45 ran it); resumed where the
 #            warm machine has the run
-#   carry [".devpkgs/b"] (session 16: the checkpoints the stages start from are committed);
+#   carry [".devpkgs/w"] after the calls of tools/stage_parts.sh (session 46; [".devpkgs/b"] staged in thirds before;
+#   session 16: the checkpoints the stages start from are committed);
 #   command: bash tools/device_s15.sh (a later call on the warm machine: STAGES="train" MINUTES=6 bash tools/device_s15.sh)
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
@@ -67,9 +71,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-INIT=${INIT:-reports/gpu-2026-12-22-s40/checkpoints/proactive_soft_ent0_4096_613.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
-CFG=${CFG:-train/configs/proactive_bank_path_cur_ent0.json}
-ARMS=${ARMS:-ent0:train/configs/proactive_bank_path_cur_ent0.json:$INIT}
+INIT=${INIT:-reports/gpu-2026-12-22-s46/checkpoints/proactive_soft_s46_4096_1025.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
+CFG=${CFG:-train/configs/proactive_bank_path_s46.json}
+ARMS=${ARMS:-s46:train/configs/proactive_bank_path_s46.json:$INIT}
 HELDOUT='{"handover_bank": "assets/handover/pipeline_path_s5.npz", "handover_bank_order": "in_order", "handover_wrist": "path"}'
 WH=(python -c "import sys; from warp_hand.cli import main; sys.exit(main())")  # an array, not a function: timeout runs it
 for stage in ${STAGES:-setup longrun bench profile}; do

@@ -34,10 +34,11 @@ import warp as wp
 
 from warp_hand.asset_files import HAND_KINDS
 
-SHIPPED_SOFT_INIT = "reports/gpu-2026-12-22-s40/checkpoints/proactive_soft_ent0_4096_613.pt"
+SHIPPED_SOFT_INIT = "reports/gpu-2026-12-22-s46/checkpoints/proactive_soft_s46_4096_1025.pt"
 """The shipped soft proactive brain's checkpoint (tools/device_s15.sh's INIT), where the tools acting with it start."""
-SHIPPED_SOFT_CONFIG = "train/configs/proactive_bank_path_cur_ent0.json"
-"""The train config it was trained with (its recorded hand-overs, the wrist on its path; no entropy bonus)."""
+SHIPPED_SOFT_CONFIG = "train/configs/proactive_bank_path_s46.json"
+"""The train config it was trained with (four banks of the brains shipped before it, the wrist on its path; no entropy
+bonus)."""
 
 
 def build(device: str, num_envs: int, hand: str, config: str | None, init: str | None = None,
