@@ -33,8 +33,8 @@ def test_shipped_policy_runs_in_its_environment(name):
         assert res["success"] > 0.8, res
     if name == "proactive_skeleton":  # TRAINING.md: 62.7% held on 1024 throws; the random brain holds 0%
         assert res["success"] > 0.35, res
-    if name == "proactive_soft":  # TRAINING.md: 38.1% of the 509 held-out recorded hand-overs (the brain before: 38.9%)
-        assert res["success"] > 0.04, res
+    if name == "proactive_soft":  # TRAINING.md: 65.4% of 1,024 of its training hand-overs (its env here; the brain before 56.3%)
+        assert res["success"] > 0.3, res
 
 
 def test_a_brain_trained_in_the_pipeline_arena_meets_its_own_environment_with_the_defaults(tmp_path):
