@@ -45,18 +45,20 @@ cat > "$d/w/install.sh" <<EOF
 set -euo pipefail
 here=\$(cd "\$(dirname "\$0")" && pwd)
 k=$k
+parts=()  # exactly the k pieces, in order (not a glob: a warm machine may hold an older staging's pieces)
 for i in \$(seq 0 \$((k - 1))); do
   p=/tmp/devpkgs/warp.part\$(printf %02d \$i)
   if [ ! -s "\$p" ]; then
     echo "stage: \$p is not on this machine: it is fresh; upload .devpkgs/p1 ... p\$k to /tmp/devpkgs/ again, then run this at once" >&2
     exit 3
   fi
+  parts+=("\$p")
 done
 mkdir -p /tmp/site
 if command -v xz >/dev/null; then
-  cat /tmp/devpkgs/warp.part* | xz -dc | tar -C /tmp/site -xf -
+  cat "\${parts[@]}" | xz -dc | tar -C /tmp/site -xf -
 else
-  cat /tmp/devpkgs/warp.part* | python3 -c "import sys, lzma, tarfile; tarfile.open(fileobj=lzma.open(sys.stdin.buffer), mode='r|').extractall('/tmp/site')"
+  cat "\${parts[@]}" | python3 -c "import sys, lzma, tarfile; tarfile.open(fileobj=lzma.open(sys.stdin.buffer), mode='r|').extractall('/tmp/site')"
 fi
 if compgen -G "\$here/*.whl" > /dev/null; then
   python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/site "\$here"/*.whl
