@@ -48,9 +48,10 @@
 #            stage, which runs it on $SEEDS beside the shipped brains
 #   bank     session 45: new hand-over banks of the shipped brains as `catch` runs them (the trained timing brain),
 #            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
-#            assets/handover/pipeline_s45_sSEED.npz and copied to $OUT/banks/; what
-#            reports/gpu-2026-12-22-s45/proactive_bank_path_s45_config.json trains on, in the same call only (the
-#            checkout is sent afresh with every call)
+#            assets/handover/pipeline_s45_sSEED.npz and kept in /tmp/banks (session 46: not in $OUT, whose all.tgz
+#            they put over the 16 MiB a returned file may have); every later call on the warm machine copies
+#            /tmp/banks back into its checkout first, so a config naming them (e.g. session 46's
+#            train/configs/proactive_bank_path_s46.json, or one in reports/ for new seeds) trains there too
 #   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
 #            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
@@ -71,6 +72,9 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
+# session 46: banks that a bank stage recorded in an earlier call on this warm machine, back into this call's fresh
+# checkout (session 45's resumed run stopped at once without them); committed banks of the same name are kept
+if compgen -G "/tmp/banks/*.npz" > /dev/null; then cp -n /tmp/banks/*.npz assets/handover/; fi
 INIT=${INIT:-reports/gpu-2026-12-22-s46/checkpoints/proactive_soft_s46_4096_1025.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_s46.json}
 ARMS=${ARMS:-s46:train/configs/proactive_bank_path_s46.json:$INIT}
@@ -172,13 +176,15 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       && cp /tmp/runs/$name/policy.json /tmp/pol_arm/reactive.json \
       && cp assets/policies/proactive_soft.* /tmp/pol_arm/ ;;
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
-    mkdir -p "$OUT/banks"
+    # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
+    # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)
+    mkdir -p "$OUT/banks" /tmp/banks
     for s in ${BANK_SEEDS:-26}; do
       f=assets/handover/pipeline_s45_s$s.npz
       timeout 120 python -m warp_hand.handover --throws "${BANK_THROWS:-2048}" --hand soft --device cuda --meta trained \
         --seed $s --record "$f" > "$OUT/banks/bank_s$s.json" 2> "$OUT/banks/bank_s$s.err"
       echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"  # the count: stderr
-      cp "$f" "$OUT/banks/"
+      cp "$f" /tmp/banks/
     done ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
     mkdir -p /tmp/pol_timing && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_timing/
