@@ -4,7 +4,7 @@
 # 37 MB (its soft brain's four banks), and a third of Warp (34 MB) with it was refused. Run here after stage.sh (and
 # after downloading any extra wheels, e.g. tensorboard's, into .devpkgs/):
 #
-#   bash tools/stage_parts.sh [CAP_MB]     # CAP_MB: the largest part, default 22 (MB, 10^6 bytes)
+#   bash tools/stage_parts.sh [CAP_MB]     # CAP_MB: the largest part, default 22 (MB, 10^6 bytes; may be a decimal)
 #
 # It writes .devpkgs/p1 ... .devpkgs/pK (Warp's archive in K pieces of at most CAP_MB each) and .devpkgs/w (every
 # wheel and install.sh), and prints the calls. Then, each at once after the last (the machine goes back 30 s after a
@@ -16,6 +16,8 @@
 # 64.8 MB: session 45 saw 64.8 MB go and 66.8 MB refused.
 set -euo pipefail
 cap_mb=${1:-22}
+cap=$(awk -v m="$cap_mb" 'BEGIN { c = int(m * 1000000); if (c < 1) exit 1; print c }') \
+  || { echo "stage_parts: CAP_MB must be a positive number of MB, not '$cap_mb'" >&2; exit 2; }
 top=$(git rev-parse --show-toplevel)
 d="$top/.devpkgs"
 [ -d "$d" ] || { echo "stage_parts: $d is missing: run ../shared/device/stage.sh first" >&2; exit 2; }
@@ -28,7 +30,6 @@ xz -t "$tmp/warp.tar.xz"  # the joined pieces must be one whole archive before a
 mkdir "$tmp/w"
 find "$d" -path "$tmp" -prune -o -name '*.whl' -exec mv {} "$tmp/w/" \;
 size=$(stat -c %s "$tmp/warp.tar.xz")
-cap=$((cap_mb * 1000000))
 k=$(( (size + cap - 1) / cap ))
 split -n "$k" -d "$tmp/warp.tar.xz" "$tmp/warp.part"
 rm "$tmp/warp.tar.xz"
@@ -41,29 +42,32 @@ mv "$tmp/w" "$d/w"
 cat > "$d/w/install.sh" <<EOF
 #!/usr/bin/env bash
 # Runs on the GPU machine: joins the $k pieces of Warp (tools/stage_parts.sh), which calls 1-$k copied to /tmp/devpkgs,
-# and installs Warp and the wheels beside this script into /tmp/site.
+# and installs Warp and the wheels beside this script into /tmp/site (WARP_HAND_DEVPKGS and WARP_HAND_SITE name other
+# folders, as tests/test_stage_parts.py does).
 set -euo pipefail
 here=\$(cd "\$(dirname "\$0")" && pwd)
+devpkgs=\${WARP_HAND_DEVPKGS:-/tmp/devpkgs}
+site=\${WARP_HAND_SITE:-/tmp/site}
 k=$k
 parts=()  # exactly the k pieces, in order (not a glob: a warm machine may hold an older staging's pieces)
 for i in \$(seq 0 \$((k - 1))); do
-  p=/tmp/devpkgs/warp.part\$(printf %02d \$i)
+  p=\$devpkgs/warp.part\$(printf %02d \$i)
   if [ ! -s "\$p" ]; then
-    echo "stage: \$p is not on this machine: it is fresh; upload .devpkgs/p1 ... p\$k to /tmp/devpkgs/ again, then run this at once" >&2
+    echo "stage: \$p is not on this machine: it is fresh; upload .devpkgs/p1 ... p\$k to \$devpkgs/ again, then run this at once" >&2
     exit 3
   fi
   parts+=("\$p")
 done
-mkdir -p /tmp/site
+mkdir -p "\$site"
 if command -v xz >/dev/null; then
-  cat "\${parts[@]}" | xz -dc | tar -C /tmp/site -xf -
+  cat "\${parts[@]}" | xz -dc | tar -C "\$site" -xf -
 else
-  cat "\${parts[@]}" | python3 -c "import sys, lzma, tarfile; tarfile.open(fileobj=lzma.open(sys.stdin.buffer), mode='r|').extractall('/tmp/site')"
+  cat "\${parts[@]}" | python3 -c "import sys, lzma, tarfile; tarfile.open(fileobj=lzma.open(sys.stdin.buffer), mode='r|').extractall(sys.argv[1])" "\$site"
 fi
 if compgen -G "\$here/*.whl" > /dev/null; then
-  python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/site "\$here"/*.whl
+  python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target "\$site" "\$here"/*.whl
 fi
-PYTHONPATH=/tmp/site python3 -c "import warp; warp.init(); print('stage: warp', warp.__version__, 'ready in /tmp/site')"
+PYTHONPATH=\$site python3 -c "import sys, warp; warp.init(); print('stage: warp', warp.__version__, 'ready in', sys.argv[1])" "\$site"
 EOF
 chmod +x "$d/w/install.sh"
 tree_b=$(cd "$top" && git ls-files -co --exclude-standard -z | xargs -0 stat -c %s 2>/dev/null | awk '{s += $1} END {print s}')
