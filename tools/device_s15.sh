@@ -52,8 +52,8 @@
 #            they put over the 16 MiB a returned file may have); every later call on the warm machine copies
 #            /tmp/banks back into its checkout first, so a config naming them (e.g. session 46's
 #            train/configs/proactive_bank_path_s46.json, or one in reports/ for new seeds) trains there too; it
-#            also writes /tmp/banks/round_config.json, session 46's recipe on the banks just recorded ($BANK_KEEP's
-#            first: other bank files to keep in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"
+#            also writes /tmp/banks/round_config.json, $CFG (session 46's recipe) on the banks just recorded
+#            ($BANK_KEEP's first: other bank files to keep in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"
 #   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
 #            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
@@ -181,21 +181,22 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
     # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)
     mkdir -p "$OUT/banks" /tmp/banks
+    recorded=()
     for s in ${BANK_SEEDS:-26}; do
-      f=assets/handover/pipeline_s45_s$s.npz
+      f=assets/handover/pipeline_s45_s$s.npz; recorded+=("$f")
       timeout 120 python -m warp_hand.handover --throws "${BANK_THROWS:-2048}" --hand soft --device cuda --meta trained \
         --seed $s --record "$f" > "$OUT/banks/bank_s$s.json" 2> "$OUT/banks/bank_s$s.err"
       echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"  # the count: stderr
       cp "$f" /tmp/banks/
     done
-    # the next round's config (session 46's recipe, proactive_bank_path_s46.json, on the banks just recorded, after
-    # $BANK_KEEP's: e.g. BANK_KEEP="assets/handover/pipeline_s45_s30.npz ..." keeps older ones in), for
-    # ARMS="NAME:/tmp/banks/round_config.json:$INIT"; a copy comes back in $OUT/banks
-    python - "${BANK_KEEP:-}" ${BANK_SEEDS:-26} <<'PY' > /tmp/banks/round_config.json
+    # the next round's config: $CFG (the shipped brain's recipe, proactive_bank_path_s46.json) with its banks replaced
+    # by those just recorded, after $BANK_KEEP's (e.g. BANK_KEEP="assets/handover/pipeline_s45_s30.npz ..." keeps
+    # older ones in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"; a copy comes back in $OUT/banks
+    python - "$CFG" ${BANK_KEEP:-} "${recorded[@]}" <<'PY' > /tmp/banks/round_config.json
 import json, sys
-banks = sys.argv[1].split() + [f"assets/handover/pipeline_s45_s{s}.npz" for s in sys.argv[2:]]
-print(json.dumps({"learning_rate": 1e-4, "entropy_coef": 0.0,
-                  "env": {"handover_bank": ":".join(banks), "handover_wrist": "path"}}, indent=2))
+cfg = json.load(open(sys.argv[1]))
+cfg["env"]["handover_bank"] = ":".join(sys.argv[2:])
+print(json.dumps(cfg, indent=2))
 PY
     cp /tmp/banks/round_config.json "$OUT/banks/"; echo "round config: $(tr -d '\n' < /tmp/banks/round_config.json)" ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
