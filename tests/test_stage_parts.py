@@ -54,7 +54,7 @@ def test_stage_parts_splits_the_staging_and_its_install_sh_puts_it_together(tmp_
     d = repo / ".devpkgs"
     archive = _archive()
     third = len(archive) // 3 + 1
-    for sub, i in (("a", 0), ("c", 1), ("b", 2)):  # tools/stage_thirds.sh's layout
+    for sub, i in (("a", 0), ("c", 1), ("b", 2)):  # the layout of sessions 23-45 (tools/stage_thirds.sh)
         (d / sub).mkdir(parents=True)
         (d / sub / f"warp.part{i:02d}").write_bytes(archive[i * third:(i + 1) * third])
     (d / "b" / "wheels").mkdir()
