@@ -29,7 +29,7 @@ def test_shipped_policy_runs_in_its_environment(name):
     res = evaluate(learner, str(shipped_dir() / f"{name}.pt"), num_envs=64, episodes=64, hand=meta["hand"],
                    seed=7, env_overrides=trained_env(str(shipped_dir() / f"{name}.pt")), policies=policies)
     assert res["episodes"] == 64
-    if learner == "reactive":  # TRAINING.md: 91.0% on 4096 throws; 64 leave room for chance
+    if learner == "reactive":  # TRAINING.md: 92.8% on 4096 throws; 64 leave room for chance
         assert res["success"] > 0.8, res
     if name == "proactive_skeleton":  # TRAINING.md: 62.7% held on 1024 throws; the random brain holds 0%
         assert res["success"] > 0.35, res

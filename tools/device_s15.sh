@@ -41,8 +41,9 @@
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch_frozen.json:
 #            session 43, the actor's observation normalizer kept as the checkpoint brought it), from $ARM_INIT
-#            (default session 43's frozen-normalizer run after 200 GPU iterations, with its optimizer state,
-#            reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt; session 42's start was the CPU run
+#            (default the shipped reactive brain's checkpoint, session 47's run after 815 GPU iterations, with its
+#            optimizer state, reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt; sessions 43-46 had
+#            session 43's reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt; session 42's start was the CPU run
 #            B's reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md sessions 42-43; resumed
 #            where the warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds
 #            stage, which runs it on $SEEDS beside the shipped brains
@@ -76,7 +77,9 @@ pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/a
 source tools/device_env.sh
 # session 46: banks that a bank stage recorded in an earlier call on this warm machine, back into this call's fresh
 # checkout (session 45's resumed run stopped at once without them); committed banks of the same name are kept
-if compgen -G "/tmp/banks/*.npz" > /dev/null; then cp -n /tmp/banks/*.npz assets/handover/; fi
+for f in /tmp/banks/*.npz; do  # (not `cp -n`, which the lent machine's coreutils warns about)
+  [ -e "$f" ] && [ ! -e "assets/handover/${f##*/}" ] && cp "$f" assets/handover/
+done
 INIT=${INIT:-reports/gpu-2026-12-22-s46/checkpoints/proactive_soft_s46_4096_1025.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_s46.json}
 ARMS=${ARMS:-s46:train/configs/proactive_bank_path_s46.json:$INIT}
@@ -169,7 +172,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_arm for the seeds stage
     name=arm
     if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
-    else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt}"); fi
+    else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt}"); fi
     RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
       --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
       > "$OUT/dt_$name.txt" 2>&1
