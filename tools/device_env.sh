@@ -12,6 +12,16 @@ device_install() {
   fi
   bash .devpkgs/w/install.sh > "$1" 2>&1  # Warp and every wheel (stage_parts.sh puts them all in w)
 }
+# `restore_banks`: the hand-over banks a bank stage recorded in an earlier call on this warm machine (kept in
+# ${BANKS_DIR:-/tmp/banks}) back into this call's fresh checkout's assets/handover/ (session 45's resumed run stopped
+# at once without them); a committed bank of the same name is kept (not `cp -n`, which the lent machine warns about)
+restore_banks() {
+  local f
+  for f in "${BANKS_DIR:-/tmp/banks}"/*.npz; do
+    [ -e "$f" ] && [ ! -e "assets/handover/${f##*/}" ] && cp "$f" assets/handover/
+  done
+  return 0
+}
 # `device_setup`: the install, the card and versions ($OUT/gpu.txt) and the CUDA tests ($OUT/test_cuda.txt, their last
 # line printed)
 device_setup() {

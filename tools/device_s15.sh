@@ -75,11 +75,7 @@ FINAL=${OUT:-/tmp/out}
 export OUT=/tmp/res; mkdir -p $OUT
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
-# session 46: banks that a bank stage recorded in an earlier call on this warm machine, back into this call's fresh
-# checkout (session 45's resumed run stopped at once without them); committed banks of the same name are kept
-for f in /tmp/banks/*.npz; do  # (not `cp -n`, which the lent machine's coreutils warns about)
-  [ -e "$f" ] && [ ! -e "assets/handover/${f##*/}" ] && cp "$f" assets/handover/
-done
+restore_banks  # session 46: an earlier call's banks (/tmp/banks) back into this checkout (tools/device_env.sh)
 INIT=${INIT:-reports/gpu-2026-12-22-s46/checkpoints/proactive_soft_s46_4096_1025.pt}  # the shipped soft brain's (as tools/profile_rollout.py's SHIPPED_SOFT_INIT)
 CFG=${CFG:-train/configs/proactive_bank_path_s46.json}
 ARMS=${ARMS:-s46:train/configs/proactive_bank_path_s46.json:$INIT}
