@@ -59,6 +59,13 @@ def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_pa
     s = train("reactive", str(out), num_envs=3, max_iterations=2, config=str(cfg), hand="skeleton",
               init=str(tmp_path / "base" / "latest.pt"), progress=False)
     assert s["ppo"]["arena"] == "pipeline" and s["init"]["optimizer"] == "carried" and s["iterations"] == 2
+    import hashlib
+
+    from warp_hand.policies import policy_file
+    shipped = policy_file(None, "proactive_skeleton")  # the frozen brains it trained beside, by path and content
+    assert s["frozen_policies"]["proactive"] == {"path": str(shipped),
+                                                "sha256": hashlib.sha256(shipped.read_bytes()).hexdigest()[:16]}
+    assert set(s["frozen_policies"]) == {"proactive", "timing"}
     policy = torch.jit.load(str(out / "policy.pt"))
     assert policy(torch.zeros(2, s["obs_dim"])).shape == (2, 7)
     r = train("reactive", str(out), num_envs=3, max_iterations=1, config=str(cfg), hand="skeleton",

@@ -35,6 +35,11 @@ def test_two_iterations_write_a_checkpoint_and_policy(trained, learner):
     policy = torch.jit.load(str(d / "policy.pt"))
     assert policy(torch.zeros(3, summary["obs_dim"])).shape == (3, summary["num_actions"])
     assert list(d.glob("events.out.tfevents*"))  # TensorBoard log
+    if learner == "timing":  # the frozen brains it trained beside
+        assert {k: v["path"] for k, v in summary["frozen_policies"].items()} == {
+            "reactive": str(root / "reactive" / "policy.pt"), "proactive": str(root / "proactive" / "policy.pt")}
+    else:
+        assert "frozen_policies" not in summary
 
 
 def test_resume_continues_with_the_same_curriculum_lesson(trained):

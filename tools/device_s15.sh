@@ -45,8 +45,10 @@
 #            optimizer state, reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt; sessions 43-46 had
 #            session 43's reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt; session 42's start was the CPU run
 #            B's reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md sessions 42-43; resumed
-#            where the warm machine has the run); leaves /tmp/pol_arm (it, with the shipped soft brain) for the seeds
-#            stage, which runs it on $SEEDS beside the shipped brains
+#            where the warm machine has the run); the frozen soft brain is $ARM_SOFT.pt (default
+#            assets/policies/proactive_soft; session 47: e.g. ARM_SOFT=/tmp/runs/r3/policy, a train stage's run of the
+#            same session); leaves /tmp/pol_arm (it, with that soft brain) for the seeds stage, which runs it on $SEEDS
+#            beside the shipped brains
 #   bank     session 45: new hand-over banks of the shipped brains as `catch` runs them (the trained timing brain),
 #            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
 #            assets/handover/pipeline_s45_sSEED.npz and kept in /tmp/banks (session 46: not in $OUT, whose all.tgz
@@ -169,13 +171,14 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     name=arm
     if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
     else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt}"); fi
+    soft=${ARM_SOFT:-assets/policies/proactive_soft}  # session 47: the frozen finger brain (.pt/.json), e.g. /tmp/runs/r3/policy
     RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
       --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
-      > "$OUT/dt_$name.txt" 2>&1
+      --proactive-policy "$soft.pt" > "$OUT/dt_$name.txt" 2>&1
     tail -n 4 "$OUT/dt_$name.txt"
     mkdir -p /tmp/pol_arm && cp /tmp/runs/$name/policy.pt /tmp/pol_arm/reactive.pt \
       && cp /tmp/runs/$name/policy.json /tmp/pol_arm/reactive.json \
-      && cp assets/policies/proactive_soft.* /tmp/pol_arm/ ;;
+      && cp "$soft.pt" /tmp/pol_arm/proactive_soft.pt && cp "$soft.json" /tmp/pol_arm/proactive_soft.json ;;
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
     # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)

@@ -150,19 +150,41 @@ def _frozen_proactive(path: str, hand: str):
     return load_proactive_policy(path, ProactiveEnv.obs_size(HandBuilder(hand).finalize(1, "cpu")))
 
 
-def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
-             overrides: dict | None = None, arena: str = "own"):
-    if arena == "pipeline":  # the reactive brain in the whole pipeline, with the frozen proactive and meta brains
-        from warp_hand.envs.pipeline_arm import PipelineArmConfig, PipelineArmEnv
+def frozen_policy_paths(learner: str, arena: str, hand: str, policies: dict) -> dict:
+    """The frozen brains a learner trains beside, by role: the pipeline arena's proactive and timing brains (the
+    shipped ones unless given) and the timing learner's reactive and proactive ones; {} for the others."""
+    if arena == "pipeline":
         from warp_hand.policies import PolicyError, policy_file
 
-        try:  # the shipped ones, unless given
-            proactive_path = policies.get("proactive") or str(policy_file(None, f"proactive_{hand}"))
-            timing_path = policies.get("timing") or str(policy_file(None, "timing"))
+        try:
+            return {"proactive": policies.get("proactive") or str(policy_file(None, f"proactive_{hand}")),
+                    "timing": policies.get("timing") or str(policy_file(None, "timing"))}
         except PolicyError as exc:
             raise ValueError(str(exc)) from None
-        return PipelineArmEnv(num_envs, _frozen_proactive(proactive_path, hand),
-                              load_policy(timing_path, 12, 2, "timing"), device,
+    if learner == "timing":
+        if not policies.get("reactive") or not policies.get("proactive"):
+            raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
+        return {"reactive": policies["reactive"], "proactive": policies["proactive"]}
+    return {}
+
+
+def _file_ids(paths: dict) -> dict:
+    """Each frozen brain's path and the first 16 hex digits of its file's SHA-256 (a path such as the shipped
+    assets/policies/proactive_soft.pt names another brain once a new one is shipped; the digest does not)."""
+    import hashlib
+
+    return {role: {"path": str(path), "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]}
+            for role, path in paths.items()}
+
+
+def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, curriculum, policies: dict,
+             overrides: dict | None = None, arena: str = "own"):
+    frozen = frozen_policy_paths(learner, arena, hand, policies)
+    if arena == "pipeline":  # the reactive brain in the whole pipeline, with the frozen proactive and meta brains
+        from warp_hand.envs.pipeline_arm import PipelineArmConfig, PipelineArmEnv
+
+        return PipelineArmEnv(num_envs, _frozen_proactive(frozen["proactive"], hand),
+                              load_policy(frozen["timing"], 12, 2, "timing"), device,
                               env_config(PipelineArmConfig, overrides, hand=hand, seed=seed))
     if learner == "reactive":
         from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
@@ -176,10 +198,8 @@ def make_env(learner: str, num_envs: int, device: str, seed: int, hand: str, cur
     from warp_hand.envs.reactive import ReactiveEnv
     from warp_hand.envs.timing import TimingConfig, TimingEnv
 
-    if not policies.get("reactive") or not policies.get("proactive"):
-        raise ValueError("the timing learner needs --reactive-policy and --proactive-policy (policy.pt files)")
-    reactive = load_policy(policies["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
-    proactive = _frozen_proactive(policies["proactive"], hand)
+    reactive = load_policy(frozen["reactive"], ReactiveEnv.obs_size(), 7, "reactive")
+    proactive = _frozen_proactive(frozen["proactive"], hand)
     return TimingEnv(num_envs, reactive, proactive, device, env_config(TimingConfig, overrides, hand=hand, seed=seed))
 
 
@@ -240,6 +260,9 @@ def train(learner: str, out: str, device: str = "cpu", num_envs: int = 64, seed:
     env = make_env(learner, num_envs, device, seed, hand, curriculum, policies or {}, cfg.env, cfg.arena)
     meta = {"learner": learner, "hand": hand, "obs_dim": env.obs_dim, "num_actions": env.num_actions,
             "seed": seed, "ppo": cfg.__dict__, "device": device, "num_envs": num_envs, "world_size": size}
+    frozen = frozen_policy_paths(learner, cfg.arena, hand, policies or {})
+    if frozen:  # session 47: which brains this run trained beside (a resumed run: this segment's)
+        meta["frozen_policies"] = _file_ids(frozen)
     if resume:  # where the run came from: the checkpoint resumed, and the --init its first segment started from
         meta["resumed_from"] = str(resume)
         if "init" in infos["meta"]:
