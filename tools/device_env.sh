@@ -22,6 +22,17 @@ restore_banks() {
   done
   return 0
 }
+# `pol_dir DIR ROLE=PREFIX ...`: a policy folder for `--policies` (warp_hand.policies): each brain's PREFIX.pt and
+# PREFIX.json copied to DIR/ROLE.pt and DIR/ROLE.json, e.g. `pol_dir /tmp/pol_arm reactive=/tmp/runs/arm/policy
+# proactive_soft=assets/policies/proactive_soft`
+pol_dir() {
+  local dir=$1 pair role prefix; shift
+  mkdir -p "$dir" || return 1
+  for pair in "$@"; do
+    role=${pair%%=*} prefix=${pair#*=}
+    cp "$prefix.pt" "$dir/$role.pt" && cp "$prefix.json" "$dir/$role.json" || return 1
+  done
+}
 # `device_setup`: the install, the card and versions ($OUT/gpu.txt) and the CUDA tests ($OUT/test_cuda.txt, their last
 # line printed)
 device_setup() {
@@ -46,10 +57,8 @@ device_tests() {
 # 24 cm heuristic meta brain, 1024 throws, `python -m warp_hand.handover`) into $OUT/handover_NAME.json
 pipeline_handover() {
   local name=$1 hand=${2:-soft} pol=/tmp/pol_$1 src
-  mkdir -p $pol; cp ${REACTIVE:-assets/policies/reactive}.pt $pol/reactive.pt
-  cp ${REACTIVE:-assets/policies/reactive}.json $pol/reactive.json
   if [ $name = shipped ]; then src=assets/policies/proactive_soft; else src=/tmp/runs/$name/policy; fi
-  cp $src.pt $pol/proactive_$hand.pt; cp $src.json $pol/proactive_$hand.json
+  pol_dir $pol reactive=${REACTIVE:-assets/policies/reactive} proactive_$hand=$src
   timeout 60 python -m warp_hand.handover --throws 1024 --hand $hand --device cuda --policies $pol \
     > "$OUT/handover_$name.json" 2> "$OUT/handover_$name.err"
   echo "handover $name: $(head -c 400 "$OUT/handover_$name.json")"

@@ -176,9 +176,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
       --proactive-policy "$soft.pt" > "$OUT/dt_$name.txt" 2>&1
     tail -n 4 "$OUT/dt_$name.txt"
-    mkdir -p /tmp/pol_arm && cp /tmp/runs/$name/policy.pt /tmp/pol_arm/reactive.pt \
-      && cp /tmp/runs/$name/policy.json /tmp/pol_arm/reactive.json \
-      && cp "$soft.pt" /tmp/pol_arm/proactive_soft.pt && cp "$soft.json" /tmp/pol_arm/proactive_soft.json ;;
+    pol_dir /tmp/pol_arm reactive=/tmp/runs/$name/policy proactive_soft="$soft" ;;
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
     # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)
@@ -202,7 +200,7 @@ print(json.dumps(cfg, indent=2))
 PY
     cp /tmp/banks/round_config.json "$OUT/banks/"; echo "round config: $(tr -d '\n' < /tmp/banks/round_config.json)" ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
-    mkdir -p /tmp/pol_timing && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_timing/
+    pol_dir /tmp/pol_timing reactive=assets/policies/reactive proactive_soft=assets/policies/proactive_soft
     ti=${TIMING_INIT:-reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt}
     if [ -f /tmp/runs/timing/latest.pt ]; then tstart=(--resume /tmp/runs/timing/latest.pt)
     elif [ "$ti" = none ]; then tstart=(); else tstart=(--init "$ti"); fi
@@ -210,7 +208,7 @@ PY
         --seed 0 --config "${TIMING_CFG:-train/configs/timing_catch_ft.json}" --max-iterations 100000 \
         --reactive-policy assets/policies/reactive.pt --proactive-policy assets/policies/proactive_soft.pt "${tstart[@]}" \
         > "$OUT/dt_timing.txt" 2>&1
-      cp /tmp/runs/timing/policy.pt /tmp/pol_timing/timing.pt && cp /tmp/runs/timing/policy.json /tmp/pol_timing/timing.json
+      pol_dir /tmp/pol_timing timing=/tmp/runs/timing/policy
     ) &
     continue ;;  # no pack: the run is still going
   seeds)  # session 36: the whole pipeline as `catch` runs it (the trained timing brain), 2048 throws a seed, for the
@@ -218,11 +216,11 @@ PY
     # (session 39: SEEDS_SHIPPED=0 leaves the shipped brain out; SEEDS_POLS="/tmp/pol_a ..." picks the runs)
     wait  # a timing stage's run in the background
     if [ "${SEEDS_SHIPPED:-1}" != 0 ]; then
-      mkdir -p /tmp/pol_shipped && cp assets/policies/reactive.* assets/policies/proactive_soft.* /tmp/pol_shipped/
+      pol_dir /tmp/pol_shipped reactive=assets/policies/reactive proactive_soft=assets/policies/proactive_soft
     fi
     for pol in ${SEEDS_POLS:-/tmp/pol_*}; do
       [ "${SEEDS_SHIPPED:-1}" = 0 ] && [ "$pol" = /tmp/pol_shipped ] && continue  # an earlier call's copy
-      [ "$pol" = /tmp/pol_timing ] || cp assets/policies/timing.* "$pol/"; n=${pol#/tmp/pol_}  # pol_timing: its own
+      [ "$pol" = /tmp/pol_timing ] || pol_dir "$pol" timing=assets/policies/timing; n=${pol#/tmp/pol_}  # pol_timing: its own
       for s in ${SEEDS:-15 16 17}; do
         timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
           --policies "$pol" > "$OUT/seeds_${n}_s$s.json" 2> "$OUT/seeds_${n}_s$s.err"
