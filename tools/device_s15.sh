@@ -57,7 +57,8 @@
 #            train/configs/proactive_bank_path_s46.json, or one in reports/ for new seeds) trains there too; it
 #            also writes /tmp/banks/round_config.json, $CFG (session 46's recipe) on the banks just recorded
 #            ($BANK_KEEP's first: other bank files to keep in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"
-#   timing   session 45: the timing brain retrained with the shipped reactive and soft brains at
+#   timing   session 45: the timing brain retrained with the shipped reactive and soft brains (session 48: or
+#            $TIMING_REACTIVE.pt/.json and $TIMING_SOFT.pt/.json, e.g. /tmp/runs/arm/policy, /tmp/runs/r3/policy) at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
 #            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
 #            shipped reactive and soft brains) for the seeds stage. Config $TIMING_CFG (default timing_catch_ft.json:
@@ -200,13 +201,14 @@ print(json.dumps(cfg, indent=2))
 PY
     cp /tmp/banks/round_config.json "$OUT/banks/"; echo "round config: $(tr -d '\n' < /tmp/banks/round_config.json)" ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
-    pol_dir /tmp/pol_timing reactive=assets/policies/reactive proactive_soft=assets/policies/proactive_soft
+    tr=${TIMING_REACTIVE:-assets/policies/reactive} ts=${TIMING_SOFT:-assets/policies/proactive_soft}  # session 48
+    pol_dir /tmp/pol_timing reactive="$tr" proactive_soft="$ts"
     ti=${TIMING_INIT:-reports/gpu-2026-12-22-s45/checkpoints/timing_shipped_init.pt}
     if [ -f /tmp/runs/timing/latest.pt ]; then tstart=(--resume /tmp/runs/timing/latest.pt)
     elif [ "$ti" = none ]; then tstart=(); else tstart=(--init "$ti"); fi
     ( RUN=timing bash tools/device_train.sh "${MINUTES:-6}" timing --hand soft --num-envs "${TIMING_ENVS:-4096}" \
         --seed 0 --config "${TIMING_CFG:-train/configs/timing_catch_ft.json}" --max-iterations 100000 \
-        --reactive-policy assets/policies/reactive.pt --proactive-policy assets/policies/proactive_soft.pt "${tstart[@]}" \
+        --reactive-policy "$tr.pt" --proactive-policy "$ts.pt" "${tstart[@]}" \
         > "$OUT/dt_timing.txt" 2>&1
       pol_dir /tmp/pol_timing timing=/tmp/runs/timing/policy
     ) &
