@@ -158,6 +158,19 @@ def test_in_order_replays_every_entry_once_with_its_shape(tmp_path):
     assert np.allclose(env.model.obj_mass.numpy(), [env.model.objects.shapes[s].mass for s in shapes])
 
 
+def test_in_order_after_a_reset_plays_the_next_entries(tmp_path):
+    """Session 48: the construction starts episode 1, so a reset() after it (as the evaluation tools do) starts each
+    env's 2nd episode, entry (e + num_envs) mod N: with fewer envs than entries, not entry e."""
+    path = str(tmp_path / "bank.npz")
+    save(path, synthetic([2, 0, 3, 1, 0, 2]))
+    env = ProactiveEnv(4, "cpu", ProactiveConfig(hand="skeleton", handover_bank=path, handover_bank_order="in_order"))
+    assert env.bank_entry.tolist() == [0, 1, 2, 3]
+    env.reset()
+    assert env.bank_entry.tolist() == [4, 5, 0, 1]
+    z = env._obj[0].numpy()[:, 2] - (env.cfg.base_pos[2] + PALM_CENTRE[2])
+    assert np.array_equal(np.rint(z / 0.01).astype(int), [4, 5, 0, 1])  # the entries' own throws
+
+
 def test_with_a_still_arm_the_bank_keeps_the_objects_own_velocity():
     """A moving arm: the recorded velocity is the object's relative to the palm (its norm the measured rel_speed);
     with arm_in_proactive "still" the palm stops as the proactive brain starts, and the bank keeps the object's own

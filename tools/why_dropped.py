@@ -160,8 +160,11 @@ def main(argv=None) -> int:
         if nt.any() else None
     res["never_touched_outside_touch"] = float(outside[nt].mean()) if nt.any() else None
     res["touched_closest_cm_median"] = float(np.median(100 * closest[~nt])) if (~nt).any() else None
-    res["fate_by_env"] = [str(f) for f in fate]  # env order = the bank's order with "in_order": runs line up
-    print(json.dumps({k: v for k, v in res.items() if k != "fate_by_env"}, indent=1))
+    res["fate_by_env"] = [str(f) for f in fate]  # runs with the same --envs line up
+    if hasattr(env, "bank_entry"):  # each env's hand-over (its index in the bank's file): with "in_order" and the
+        # reset after make_env's own, env e replays entry (e + envs) mod N (session 48), not entry e
+        res["bank_entry_by_env"] = [int(i) for i in env.bank_entry.cpu()]
+    print(json.dumps({k: v for k, v in res.items() if k not in ("fate_by_env", "bank_entry_by_env")}, indent=1))
     if a.json:
         write_text_atomic(a.json, json.dumps(res, indent=1))  # through a rename: never half a file
     return 0

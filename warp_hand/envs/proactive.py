@@ -91,7 +91,9 @@ class ProactiveConfig:
     handover_bank_order: str = "by_shape"
     """How a bank's entries are drawn. "by_shape": at random among those of the shape the curriculum chose.
     "in_order" (evaluation): env e's k-th episode replays entry (e + (k - 1) num_envs) mod N with its own shape,
-    so num_envs = N episodes replay every hand-over once (the curriculum's shapes are then unused)."""
+    so num_envs = N episodes replay every hand-over once (the curriculum's shapes are then unused). The construction
+    starts episode 1, so after make_env and a reset() env e plays its 2nd: entry (e + num_envs) mod N (session 48:
+    with fewer envs than entries that is not entry e; bank_entry names each env's)."""
     handover_wrist: str = "still"
     """What the wrist does in an episode from a bank. "still" (sessions 14-17): it stands at the hand-over's pose.
     "path" (session 18; a bank of format 2 with a path): it moves as the arm moved it in the pipeline after the
