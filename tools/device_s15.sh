@@ -61,7 +61,8 @@
 #            $TIMING_REACTIVE.pt/.json and $TIMING_SOFT.pt/.json, e.g. /tmp/runs/arm/policy, /tmp/runs/r3/policy) at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
 #            same call runs beside it and waits for it (so does a seeds stage); leaves /tmp/pol_timing (it, with the
-#            shipped reactive and soft brains) for the seeds stage. Config $TIMING_CFG (default timing_catch_ft.json:
+#            reactive and soft brains it trained beside) for the seeds stage (session 48: every retrain so far held
+#            fewer, through its start of the arm; TRAINING.md session 48). Config $TIMING_CFG (default timing_catch_ft.json:
 #            session 26's recipe at learning rate 1e-4 with the actor's normalizer frozen, paid for the catch: no
 #            window penalty, a far start does not end the throw; session 45 ran
 #            timing_distance_terminal_late2_ft.json, the same with the thesis's window), from $TIMING_INIT (default

@@ -1,12 +1,19 @@
 """Per throw: when the shipped timing brain starts the arm, and what became of the throw (session 48 check)."""
-import json, sys, torch, numpy as np
+import json
+import sys
+
+import numpy as np
+import torch
 import warp as wp
-wp.config.log_level = wp.LOG_WARNING
-from warp_hand.policies import load_brains
+
 from warp_hand.catching import catching_config
 from warp_hand.envs.timing import TimingEnv
 from warp_hand.handover import measure
-seed = int(sys.argv[1]); arm_once = len(sys.argv) > 2 and sys.argv[2] == "once"
+from warp_hand.policies import load_brains
+
+wp.config.log_level = wp.LOG_WARNING
+seed = int(sys.argv[1])
+arm_once = len(sys.argv) > 2 and sys.argv[2] == "once"
 reactive, proactive, shipped = load_brains(None, "soft", "trained", "trained", seed, None)
 n = 512
 start = torch.full((n,), -1)
@@ -22,7 +29,8 @@ def meta(obs):
 env = TimingEnv(n, reactive, proactive, "cpu", catching_config(shipped, hand="soft", seed=seed))
 m = measure(env, meta)
 s = start.numpy()
-held = m["held"]; aim = m["aim_offset_m"]
+held = m["held"]
+aim = m["aim_offset_m"]
 out = {"seed": seed, "arm_once": arm_once, "held": int(held.sum()), "bins": {}}
 for lo, hi in ((0, 1), (1, 10), (10, 20), (20, 30), (30, 1000)):
     sel = (s >= lo) & (s < hi)
