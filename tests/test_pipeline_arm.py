@@ -48,6 +48,22 @@ def test_acting_as_the_reactive_brain_replays_the_pipeline_and_pays_the_catch():
     assert held.any() and not held.all()  # the check saw both outcomes
 
 
+def test_throw_min_reach_moves_the_arena_throws_out():
+    """Session 48: PipelineArmConfig.throw_min_reach reaches the pipeline's throws (their targets are drawn from it to
+    0.9 of the reach, 0.675 m); the default keeps ReactiveConfig's 0.3 m; a value at or beyond 0.675 is refused."""
+    _, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
+    n = 64
+    dist = {}
+    for far in (0.3, 0.55):
+        env = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=3, throw_min_reach=far))
+        re = env.pipeline.reactive_env
+        dist[far] = (re.target - re.shoulder).norm(dim=1)
+    assert dist[0.3].min() >= 0.3 - 1e-6 and dist[0.3].min() < 0.4  # the default spread reaches in close
+    assert dist[0.55].min() >= 0.55 - 1e-6 and dist[0.55].max() <= 0.675 + 1e-6
+    with pytest.raises(ValueError, match="throw_min_reach"):
+        PipelineArmEnv(2, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", throw_min_reach=0.7))
+
+
 def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_path):
     """--init from a reactive run trains the reactive learner in the pipeline arena (the shipped proactive and
     timing brains, skeleton hand); its checkpoint resumes; the arena is for the reactive learner only."""

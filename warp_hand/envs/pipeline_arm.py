@@ -52,9 +52,12 @@ class PipelineArmConfig:
     hold_s: float = 1.0
     """The proactive phase (TimingConfig.hold_s)."""
     seed: int = 0
+    throw_min_reach: float = ReactiveConfig.min_reach
+    """The nearest throw target to the shoulder [m] (TimingConfig.throw_min_reach; session 48: 0.55 trains the arm on
+    the far targets, where it misses most; untried)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
-        "hit_forward_bonus": NON_NEGATIVE, "hold_s": POSITIVE, "seed": NON_NEGATIVE}
+        "hit_forward_bonus": NON_NEGATIVE, "hold_s": POSITIVE, "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -73,7 +76,8 @@ class PipelineArmEnv(BatchedVecEnv):
         self._act: torch.Tensor | None = None
         # the pipeline as `catch` runs it (a start outside the window does not end the throw), with the step
         # rewards computed: its r_reactive is this env's step term
-        timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True)
+        timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True,
+                                 throw_min_reach=c.throw_min_reach)
         self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
         self.meta = meta
         self.device = p.device

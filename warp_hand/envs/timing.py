@@ -93,6 +93,10 @@ class TimingConfig:
     catch`): it is still paid and logged, but the throw goes on, so a proactive brain started at 15 cm or
     after the object touched the palm may still catch it, and a proactive phase started beyond 24 cm ends on
     distance only once the object has come within 24 cm and left."""
+    throw_min_reach: float = ReactiveConfig.min_reach
+    """The nearest throw target to the shoulder [m] (ReactiveConfig.min_reach; targets are drawn uniformly from there
+    to 0.9 of the reach, 0.675 m). Session 48: the shipped arm misses most at 0.55 m and beyond, so an arena run may
+    train on the far targets alone (e.g. 0.55); `warp-hand catch` and the evaluations keep 0.3."""
     arm_in_proactive: str = "brain"
     """What the arm does once the proactive brain has started. "brain" (ours since session 2): the reactive brain
     goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
@@ -100,7 +104,7 @@ class TimingConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
-        "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE,
+        "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
         "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -116,7 +120,12 @@ class TimingEnv(BatchedVecEnv):
             raise ValueError(f"proactive_start must be 'now' or 'distance', not {c.proactive_start!r}")
         self.num_envs = n = num_envs
         self.num_actions = 2
-        self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed))
+        far = 0.9 * ReactiveConfig.reach
+        if not 0.0 <= c.throw_min_reach < far:
+            raise ValueError(f"throw_min_reach must be at least 0 and below {far:.3f} m (0.9 of the arm's reach), "
+                             f"not {c.throw_min_reach}")
+        self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed,
+                                                                  min_reach=c.throw_min_reach))
         self.model = HandBuilder(c.hand).finalize(n, device)
         self.sim = HandSim(self.model, substeps=c.substeps_per_tick)
         self.device = self.reactive_env.device

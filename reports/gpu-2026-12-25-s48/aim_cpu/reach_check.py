@@ -1,12 +1,13 @@
 """Can the arm put its palm centre on a throw's target point, palm first? A static check of the kinematics alone.
 
-    python reach_check.py 5 7    (the throws of aimdiag.py's runs, /tmp/aimdiag_sSEED.npz)
+    python reach_check.py 5 7 [--restarts K]   (the throws of aimdiag.py's runs, /tmp/aimdiag_sSEED.npz)
 
 For each throw, a cross-entropy search over the 7 arm angles (within their limits, speed limits ignored) minimises
-|palm centre - target| / 3 cm + (1 - cos), cos = -normal . v (1: the object flies straight into the palm), v the
-object's direction at the target on its ballistic path. Prints, by the target's distance from the shoulder, the share
-of targets the palm centre reaches within 3 cm and the median best angle off head-on among them. It ignores time (the
-arm's joint-speed limits): a pose that exists may still be too far to reach in the flight time.
+max(0, |palm centre - target| - 2 cm) / 1 cm + (1 - cos) (within 2 cm only the facing counts), cos = -normal . v
+(1: the object flies straight into the palm), v the object's direction at the target on its ballistic path. Prints,
+by the target's distance from the shoulder, the share of targets the palm centre reaches within 3 cm and the median
+best angle off head-on among them. It ignores time (the arm's joint-speed limits): a pose that exists may still be
+too far to reach in the flight time. --restarts K runs K independent searches and keeps each throw's best pose.
 """
 import json
 import sys
@@ -18,7 +19,7 @@ import warp as wp
 from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
 
 wp.config.log_level = wp.LOG_WARNING
-ds = [np.load(f"/tmp/aimdiag_s{s}.npz") for s in sys.argv[1:]]
+ds = [np.load(f"/tmp/aimdiag_s{s}.npz") for s in sys.argv[1:] if s.isdigit()]
 target = torch.tensor(np.concatenate([d["target"] for d in ds]), dtype=torch.float32)
 obj0 = torch.tensor(np.concatenate([d["obj0"] for d in ds]), dtype=torch.float32)
 vel0 = torch.tensor(np.concatenate([d["vel0"] for d in ds]), dtype=torch.float32)
@@ -27,35 +28,42 @@ held = np.concatenate([d["held"] for d in ds])
 g = torch.tensor([0.0, -9.81, 0.0])
 t_hit = (target - obj0)[:, [0, 2]].norm(dim=1) / vel0[:, [0, 2]].norm(dim=1)
 v_hit = torch.nn.functional.normalize(vel0 + g * t_hit[:, None], dim=1)
+args = sys.argv[1:]
+RESTARTS = 1
+if "--restarts" in args:
+    i = args.index("--restarts")
+    RESTARTS = int(args[i + 1])
+    args = args[:i] + args[i + 2:]
 T, C, ROUNDS = len(target), 1024, 120  # session 48: 64 / 256 / 512 candidates and 12 / 30 / 80 rounds found worse poses
 env = ReactiveEnv(T * C, "cpu", ReactiveConfig(seed=0))
 lo, hi = env.qmin, env.qmax
 gen = torch.Generator().manual_seed(0)
-mean = lo + (hi - lo) * torch.rand(T, 7, generator=gen)
-spread = (hi - lo).expand(T, 7) * 0.5
 best_cost = torch.full((T,), float("inf"))
 best_dist = torch.full((T,), float("inf"))
 best_cos = torch.full((T,), -1.0)
-for it in range(ROUNDS):
-    q = mean[:, None] + spread[:, None] * torch.randn(T, C, 7, generator=gen)
-    if it == 0:
-        q = lo + (hi - lo) * torch.rand(T, C, 7, generator=gen)
-    q = torch.minimum(torch.maximum(q, lo), hi)
-    env.q.copy_(q.reshape(T * C, 7))
-    palm, normal = env._palm()
-    palm, normal = palm.reshape(T, C, 3), normal.reshape(T, C, 3)
-    dist = (palm - target[:, None]).norm(dim=2)
-    cos = -(normal * v_hit[:, None]).sum(2)
-    cost = dist / 0.03 + (1.0 - cos)
-    top = cost.topk(16, dim=1, largest=False).indices
-    elite = torch.gather(q, 1, top[:, :, None].expand(-1, -1, 7))
-    mean, spread = elite.mean(1), (0.5 * spread + 0.5 * elite.std(1)).clamp(min=1e-3)
-    k = cost.argmin(1)
-    c_best = cost.gather(1, k[:, None])[:, 0]
-    better = c_best < best_cost
-    best_cost = torch.where(better, c_best, best_cost)
-    best_dist = torch.where(better, dist.gather(1, k[:, None])[:, 0], best_dist)
-    best_cos = torch.where(better, cos.gather(1, k[:, None])[:, 0], best_cos)
+for restart in range(RESTARTS):  # independent searches; the best pose of any kept
+    mean, spread = lo + (hi - lo) * torch.rand(T, 7, generator=gen), (hi - lo).expand(T, 7) * 0.5
+    for it in range(ROUNDS):
+        if it == 0:
+            q = lo + (hi - lo) * torch.rand(T, C, 7, generator=gen)
+        else:
+            q = mean[:, None] + spread[:, None] * torch.randn(T, C, 7, generator=gen)
+        q = torch.minimum(torch.maximum(q, lo), hi)
+        env.q.copy_(q.reshape(T * C, 7))
+        palm, normal = env._palm()
+        palm, normal = palm.reshape(T, C, 3), normal.reshape(T, C, 3)
+        dist = (palm - target[:, None]).norm(dim=2)
+        cos = -(normal * v_hit[:, None]).sum(2)
+        cost = (dist - 0.02).clamp(min=0.0) / 0.01 + (1.0 - cos)  # within 2 cm only the facing counts
+        top = cost.topk(16, dim=1, largest=False).indices
+        elite = torch.gather(q, 1, top[:, :, None].expand(-1, -1, 7))
+        mean, spread = elite.mean(1), (0.5 * spread + 0.5 * elite.std(1)).clamp(min=1e-3)
+        k = cost.argmin(1)
+        c_best = cost.gather(1, k[:, None])[:, 0]
+        better = c_best < best_cost
+        best_cost = torch.where(better, c_best, best_cost)
+        best_dist = torch.where(better, dist.gather(1, k[:, None])[:, 0], best_dist)
+        best_cos = torch.where(better, cos.gather(1, k[:, None])[:, 0], best_cos)
 r = (target - shoulder).norm(dim=1).numpy()
 ok = best_dist.numpy() < 0.03
 angle = np.degrees(np.arccos(np.clip(best_cos.numpy(), -1, 1)))
