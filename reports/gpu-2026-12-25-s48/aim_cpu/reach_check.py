@@ -19,7 +19,13 @@ import warp as wp
 from warp_hand.envs.reactive import ReactiveConfig, ReactiveEnv
 
 wp.config.log_level = wp.LOG_WARNING
-ds = [np.load(f"/tmp/aimdiag_s{s}.npz") for s in sys.argv[1:] if s.isdigit()]
+args = sys.argv[1:]
+RESTARTS = 1
+if "--restarts" in args:
+    i = args.index("--restarts")
+    RESTARTS = int(args[i + 1])
+    args = args[:i] + args[i + 2:]
+ds = [np.load(f"/tmp/aimdiag_s{s}.npz") for s in args]
 target = torch.tensor(np.concatenate([d["target"] for d in ds]), dtype=torch.float32)
 obj0 = torch.tensor(np.concatenate([d["obj0"] for d in ds]), dtype=torch.float32)
 vel0 = torch.tensor(np.concatenate([d["vel0"] for d in ds]), dtype=torch.float32)
@@ -28,12 +34,6 @@ held = np.concatenate([d["held"] for d in ds])
 g = torch.tensor([0.0, -9.81, 0.0])
 t_hit = (target - obj0)[:, [0, 2]].norm(dim=1) / vel0[:, [0, 2]].norm(dim=1)
 v_hit = torch.nn.functional.normalize(vel0 + g * t_hit[:, None], dim=1)
-args = sys.argv[1:]
-RESTARTS = 1
-if "--restarts" in args:
-    i = args.index("--restarts")
-    RESTARTS = int(args[i + 1])
-    args = args[:i] + args[i + 2:]
 T, C, ROUNDS = len(target), 1024, 120  # session 48: 64 / 256 / 512 candidates and 12 / 30 / 80 rounds found worse poses
 env = ReactiveEnv(T * C, "cpu", ReactiveConfig(seed=0))
 lo, hi = env.qmin, env.qmax
