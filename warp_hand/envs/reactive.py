@@ -149,6 +149,11 @@ class ReactiveConfig:
         "max_steps": Limit(1.0), "seed": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
+    @property
+    def max_target_reach(self) -> float:
+        """The farthest throw target from the shoulder [m]: targets are drawn from min_reach to 0.9 of the reach."""
+        return 0.9 * self.reach
+
 
 class ReactiveEnv(BatchedVecEnv):
     """num_envs reactive environments; torch tensors on the Warp device (zero-copy with the arm kernel)."""
@@ -371,7 +376,7 @@ class ReactiveEnv(BatchedVecEnv):
             d = torch.nn.functional.normalize(torch.randn(k, 3, generator=g, device=dev), dim=1)
             d[:, 2] = d[:, 2].abs() + 0.3  # in front
             d = torch.nn.functional.normalize(d, dim=1)
-            r = c.min_reach + (c.reach * 0.9 - c.min_reach) * u(k)
+            r = c.min_reach + (c.max_target_reach - c.min_reach) * u(k)
             cand = self.shoulder + d * r[:, None]
             bottom_left = (cand[:, 0] > self.head[0]) & (cand[:, 1] < self.shoulder[1])
             ok = ~bottom_left

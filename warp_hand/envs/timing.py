@@ -120,12 +120,11 @@ class TimingEnv(BatchedVecEnv):
             raise ValueError(f"proactive_start must be 'now' or 'distance', not {c.proactive_start!r}")
         self.num_envs = n = num_envs
         self.num_actions = 2
-        far = 0.9 * ReactiveConfig.reach
-        if not 0.0 <= c.throw_min_reach < far:
-            raise ValueError(f"throw_min_reach must be at least 0 and below {far:.3f} m (0.9 of the arm's reach), "
-                             f"not {c.throw_min_reach}")
-        self.reactive_env = ReactiveEnv(n, device, ReactiveConfig(shapes=c.shapes, seed=c.seed,
-                                                                  min_reach=c.throw_min_reach))
+        throws = ReactiveConfig(shapes=c.shapes, seed=c.seed, min_reach=c.throw_min_reach)
+        if not 0.0 <= c.throw_min_reach < throws.max_target_reach:
+            raise ValueError(f"throw_min_reach must be at least 0 and below {throws.max_target_reach:.3f} m (0.9 of "
+                             f"the arm's reach), not {c.throw_min_reach}")
+        self.reactive_env = ReactiveEnv(n, device, throws)
         self.model = HandBuilder(c.hand).finalize(n, device)
         self.sim = HandSim(self.model, substeps=c.substeps_per_tick)
         self.device = self.reactive_env.device
