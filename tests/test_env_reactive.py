@@ -269,3 +269,33 @@ def test_hit_tips_bonus_pays_for_an_object_sliding_towards_the_fingertips():
     r150 = (math.exp(2.5) - 1) / (math.exp(3) - 1)
     for along, want in ((0, 0.5), (1, r150), (-1, 0.0)):
         assert abs((hit_reward(10.0, along) - hit_reward(0.0, along)) - 10.0 * want) < 2e-2
+
+
+def test_path_distance_is_the_closest_approach_of_the_ballistic_path():
+    """Session 49: ReactiveEnv.path_distance (the palm's distance to the object's next 2 s of flight, for the arena's
+    aim term) against the analytic closest approach: the roots of the cubic d/dt |p + v t + g t^2 / 2 - q|^2 in
+    [0, 2] s and its ends. Points near the path are where route()'s 25 ms points are off (up to 6 cm at 5 m/s)."""
+    import numpy as np
+
+    env = ReactiveEnv(64, cfg=ReactiveConfig(seed=5))
+    g = env.g.numpy().astype(np.float64)
+    p0, v = env.obj_pos.numpy().astype(np.float64), env.obj_vel.numpy().astype(np.float64)
+    gen = np.random.default_rng(0)
+    # palms on each path at a random time, moved off it by 0-15 cm, and the shipped env's own palms
+    t_on = gen.uniform(0.05, 1.0, (64, 1))
+    on = p0 + v * t_on + 0.5 * g * t_on ** 2
+    palms = {"near": on + gen.normal(size=(64, 3)) * gen.uniform(0.0, 0.15, (64, 1)) / np.sqrt(3),
+             "env": env._palm()[0].numpy().astype(np.float64)}
+    for name, q in palms.items():
+        got = env.path_distance(torch.tensor(q, dtype=torch.float32)).numpy()
+        ref = np.empty(64)
+        for i in range(64):
+            d0 = p0[i] - q[i]  # |d0 + v t + a t^2|^2 with a = g / 2: its derivative's coefficients, t^3 first
+            a = 0.5 * g
+            coeffs = [4 * a @ a, 6 * a @ v[i], 2 * v[i] @ v[i] + 4 * a @ d0, 2 * v[i] @ d0]
+            ts = [0.0, 2.0] + [r.real for r in np.roots(coeffs) if abs(r.imag) < 1e-9 and 0 <= r.real <= 2]
+            ref[i] = min(np.linalg.norm(d0 + v[i] * t + a * t * t) for t in ts)
+        np.testing.assert_allclose(got, ref, atol=2e-3, err_msg=name)  # the chords' sag and float32
+        if name == "near":
+            _, points = env.route(torch.tensor(q, dtype=torch.float32))
+            assert (points.numpy() - ref).max() > 0.02  # route()'s points miss what the segments find

@@ -64,6 +64,36 @@ def test_throw_min_reach_moves_the_arena_throws_out():
         PipelineArmEnv(2, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", throw_min_reach=0.7))
 
 
+def test_the_aim_term_pays_for_the_palm_near_the_remaining_path():
+    """Session 49: aim_weight adds w exp(-(d / aim_scale)^2) a tick once the arm brain has started, d the palm
+    centre's distance to the object's remaining path (ReactiveEnv.path_distance, checked against the analytic closest
+    approach in test_env_reactive); it changes only the reward: the same throws and actions make the same episodes."""
+    reactive, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
+    n, w, scale = 4, 0.8, 0.06
+    envs = [PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=6, aim_weight=a,
+                                                                        aim_scale=scale)) for a in (0.0, w)]
+    for e in envs:
+        e.auto_reset = False
+    obs = [e.get_observations()["policy"] for e in envs]
+    aims, before_start = [], []
+    for _ in range(60):
+        with torch.no_grad():
+            out = [e.step(reactive(o)) for e, o in zip(envs, obs)]
+        obs = [o["policy"] for o, _, _, _ in out]
+        (_, r_off, _, _), (_, r_on, _, x_on) = out
+        p = envs[1].pipeline
+        re = p.reactive_env
+        np.testing.assert_allclose(p.sim.state.obj_pos.numpy(), envs[0].pipeline.sim.state.obj_pos.numpy(), atol=1e-6)
+        aim = w * torch.exp(-(re.path_distance(re._palm()[0]) / scale) ** 2) * p.re_on
+        np.testing.assert_allclose((r_on - r_off).numpy(), aim.numpy(), atol=1e-5)
+        np.testing.assert_allclose(x_on["log"]["/reward/aim"].item(), aim.mean().item(), rtol=1e-4, atol=1e-7)
+        aims.append(aim)
+        before_start.append(~p.re_on)
+    aims, before_start = torch.stack(aims), torch.stack(before_start)
+    assert before_start.any() and (aims[before_start] == 0).all()  # nothing before the arm brain starts
+    assert aims.max() > 0.3 * w  # the shipped arm brings the palm near the path
+
+
 def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_path):
     """--init from a reactive run trains the reactive learner in the pipeline arena (the shipped proactive and
     timing brains, skeleton hand); its checkpoint resumes; the arena is for the reactive learner only."""

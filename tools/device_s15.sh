@@ -48,7 +48,9 @@
 #            where the warm machine has the run); the frozen soft brain is $ARM_SOFT.pt (default
 #            assets/policies/proactive_soft; session 47: e.g. ARM_SOFT=/tmp/runs/r3/policy, a train stage's run of the
 #            same session); leaves /tmp/pol_arm (it, with that soft brain) for the seeds stage, which runs it on $SEEDS
-#            beside the shipped brains
+#            beside the shipped brains (session 49: ARM_RUNS="name:config ..." trains several side by side, each from
+#            $ARM_INIT, and leaves /tmp/pol_NAME for each; e.g. "far:train/configs/reactive_pipeline_far.json
+#            aim:train/configs/reactive_pipeline_aim.json")
 #   bank     session 45: new hand-over banks of the shipped brains as `catch` runs them (the trained timing brain),
 #            $BANK_THROWS (default 2048) throws of each of $BANK_SEEDS (default 26), written to
 #            assets/handover/pipeline_s45_sSEED.npz and kept in /tmp/banks (session 46: not in $OUT, whose all.tgz
@@ -169,16 +171,22 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       echo "eval $name: $(head -c 300 "$OUT/eval_$name.json")"
       pipeline_handover $name soft; pack
     done ;;
-  arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_arm for the seeds stage
-    name=arm
-    if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
-    else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt}"); fi
+  arm)  # session 42: the reactive brain in the pipeline arena; /tmp/pol_NAME for the seeds stage
+    # (session 49: ARM_RUNS="name:config ...", side by side on the card; default "arm:$ARM_CFG")
     soft=${ARM_SOFT:-assets/policies/proactive_soft}  # session 47: the frozen finger brain (.pt/.json), e.g. /tmp/runs/r3/policy
-    RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
-      --config "${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}" --max-iterations 100000 "${start[@]}" \
-      --proactive-policy "$soft.pt" > "$OUT/dt_$name.txt" 2>&1
-    tail -n 4 "$OUT/dt_$name.txt"
-    pol_dir /tmp/pol_arm reactive=/tmp/runs/$name/policy proactive_soft="$soft" ;;
+    runs=${ARM_RUNS:-arm:${ARM_CFG:-train/configs/reactive_pipeline_catch_frozen.json}}
+    for run in $runs; do
+      IFS=: read -r name cfg <<< "$run"
+      if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
+      else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt}"); fi
+      RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
+        --config "$cfg" --max-iterations 100000 "${start[@]}" --proactive-policy "$soft.pt" > "$OUT/dt_$name.txt" 2>&1 &
+    done
+    wait
+    for run in $runs; do
+      name=${run%%:*}; tail -n 4 "$OUT/dt_$name.txt"
+      pol_dir /tmp/pol_$name reactive=/tmp/runs/$name/policy proactive_soft="$soft"
+    done; pack ;;
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
     # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)

@@ -10,6 +10,10 @@ closes the fingers; the arm goes on moving in the proactive phase), and is paid 
 - while it runs, the reactive environment's step terms (r_disp, r_route, r_forward, weighted as there);
 - at its first palm hit, the reactive environment's flat hit reward: palm_hit_reward + hit_forward_bonus x
   r_forward;
+- aim_weight x exp(-(d / aim_scale)^2) a tick once the arm brain has started (session 49; 0 by default), d the
+  palm centre's distance to the object's remaining ballistic path (ReactiveEnv.path_distance): r_route's
+  range is 60 cm and a path 10 cm off the palm still earns 0.59 of it, while the drops that never touch a
+  sensor pass 9-14 cm from the palm centre (TRAINING.md session 48);
 - -1 when the object goes out of reach before the proactive brain started (r_pos);
 - catch_bonus when an inside sensor touches the object at the end of the proactive phase (the pipeline's
   "held"; the phase ends after hold_s, or when the object is more than 24 cm from the palm once it came near).
@@ -35,7 +39,7 @@ from .reactive import ReactiveConfig, ReactiveEnv
 from .settings import HANDS, NON_NEGATIVE, POSITIVE, Limit
 from .timing import TimingEnv
 
-TERMS = ("step", "hit", "repos", "catch")
+TERMS = ("step", "hit", "aim", "repos", "catch")
 Policy = Callable[[torch.Tensor], torch.Tensor]
 
 
@@ -49,6 +53,10 @@ class PipelineArmConfig:
     hit_forward_bonus: float = ReactiveConfig.hit_forward_bonus
     """The first palm hit pays palm_hit_reward + hit_forward_bonus x r_forward, as in the reactive environment
     (without its aim, speed and guess bonuses, which stood in for the catch that is paid here)."""
+    aim_weight: float = 0.0
+    """The aim term's most a tick (session 49; 0: off, as sessions 42-48 trained)."""
+    aim_scale: float = 0.05
+    """The aim term's length [m]: a path aim_scale from the palm centre earns 0.37 of aim_weight, 2 aim_scale 0.02."""
     hold_s: float = 1.0
     """The proactive phase (TimingConfig.hold_s)."""
     seed: int = 0
@@ -57,7 +65,8 @@ class PipelineArmConfig:
     the far targets, where it misses most; untried)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
-        "hit_forward_bonus": NON_NEGATIVE, "hold_s": POSITIVE, "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
+        "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE, "hold_s": POSITIVE,
+        "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -79,6 +88,7 @@ class PipelineArmEnv(BatchedVecEnv):
         timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True,
                                  throw_min_reach=c.throw_min_reach)
         self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
+        p.record_path_distance = c.aim_weight > 0
         self.meta = meta
         self.device = p.device
         self.max_episode_length = p.max_episode_length
@@ -118,11 +128,15 @@ class PipelineArmEnv(BatchedVecEnv):
             self._act = None
         r_step = p.last_terms[:, 0]  # the reactive step terms, weighted, while the arm brain runs
         r_hit = torch.where(p.last_first_hit, c.palm_hit_reward + c.hit_forward_bonus * p.last_forward, 0.0)
+        if c.aim_weight > 0:
+            r_aim = c.aim_weight * torch.exp(-(p.last_path_distance / c.aim_scale) ** 2) * p.last_arm_on
+        else:
+            r_aim = torch.zeros_like(r_step)
         r_repos = p.last_terms[:, 2]
         held = p.last_flags["held_at_end"]
         r_catch = c.catch_bonus * held.float()
-        terms = torch.stack([r_step, r_hit, r_repos, r_catch], 1)
-        reward = r_step + r_hit + r_repos + r_catch
+        terms = torch.stack([r_step, r_hit, r_aim, r_repos, r_catch], 1)
+        reward = r_step + r_hit + r_aim + r_repos + r_catch
         # the pipeline's flags of this step, its own tensors (new each step): shared, not copied
         self.last_flags = {"held_at_end": held, "palm_hit": p.last_flags["palm_hit"]}
         out = step_extras(terms, TERMS, done, extras["time_outs"], self.last_flags, self._tallies)

@@ -333,6 +333,16 @@ class ReactiveEnv(BatchedVecEnv):
         path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
         return ts, path, (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
 
+    def path_distance(self, palm: torch.Tensor) -> torch.Tensor:
+        """The palm centre's distance [m] to the object's next 2 s of ballistic flight (env,), to the segments
+        between _flight's points (route()'s distance is to the points themselves, 25 ms apart: up to half a step off,
+        6 cm at 5 m/s; the chords are off the parabola by g dt^2 / 8, under 1 mm)."""
+        _, path, _ = self._flight()
+        a, ab = path[:, :-1], path[:, 1:] - path[:, :-1]
+        rel = palm[:, None] - a
+        t = ((rel * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
+        return (rel - t[..., None] * ab).norm(dim=-1).min(dim=1).values
+
     def reachable_ahead(self) -> torch.Tensor:
         """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
         return self._flight()[2].any(dim=1)
