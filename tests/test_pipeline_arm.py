@@ -65,33 +65,45 @@ def test_throw_min_reach_moves_the_arena_throws_out():
 
 
 def test_the_aim_term_pays_for_the_palm_near_the_remaining_path():
-    """Session 49: aim_weight adds w exp(-(d / aim_scale)^2) a tick once the arm brain has started, d the palm
-    centre's distance to the object's remaining path (ReactiveEnv.path_distance, checked against the analytic closest
-    approach in test_env_reactive); it changes only the reward: the same throws and actions make the same episodes."""
+    """Session 49: aim_weight adds w exp(-(d / aim_scale)^2) a tick once the arm brain has started, d the distance of
+    aim_point (palm frame) to the object's remaining path (ReactiveEnv.path_distance, checked against the analytic
+    closest approach in test_env_reactive), with aim_before_hit only until the first palm hit; it changes only the
+    reward: the same throws and actions make the same episodes."""
     reactive, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
-    n, w, scale = 4, 0.8, 0.06
-    envs = [PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=6, aim_weight=a,
-                                                                        aim_scale=scale)) for a in (0.0, w)]
+    n, w, scale, point = 4, 0.8, 0.06, (0.03, -0.02)
+    cfgs = [PipelineArmConfig(hand="skeleton", seed=6),
+            PipelineArmConfig(hand="skeleton", seed=6, aim_weight=w, aim_scale=scale),
+            PipelineArmConfig(hand="skeleton", seed=6, aim_weight=w, aim_scale=scale, aim_point=point,
+                              aim_before_hit=True)]
+    envs = [PipelineArmEnv(n, proactive, meta, "cpu", c) for c in cfgs]
     for e in envs:
         e.auto_reset = False
     obs = [e.get_observations()["policy"] for e in envs]
-    aims, before_start = [], []
+    aims, before_start, after_hit = {1: [], 2: []}, [], []
     for _ in range(60):
         with torch.no_grad():
             out = [e.step(reactive(o)) for e, o in zip(envs, obs)]
         obs = [o["policy"] for o, _, _, _ in out]
-        (_, r_off, _, _), (_, r_on, _, x_on) = out
-        p = envs[1].pipeline
-        re = p.reactive_env
-        np.testing.assert_allclose(p.sim.state.obj_pos.numpy(), envs[0].pipeline.sim.state.obj_pos.numpy(), atol=1e-6)
-        aim = w * torch.exp(-(re.path_distance(re._palm()[0]) / scale) ** 2) * p.re_on
-        np.testing.assert_allclose((r_on - r_off).numpy(), aim.numpy(), atol=1e-5)
-        np.testing.assert_allclose(x_on["log"]["/reward/aim"].item(), aim.mean().item(), rtol=1e-4, atol=1e-7)
-        aims.append(aim)
-        before_start.append(~p.re_on)
-    aims, before_start = torch.stack(aims), torch.stack(before_start)
-    assert before_start.any() and (aims[before_start] == 0).all()  # nothing before the arm brain starts
-    assert aims.max() > 0.3 * w  # the shipped arm brings the palm near the path
+        for k in (1, 2):
+            p = envs[k].pipeline
+            re = p.reactive_env
+            np.testing.assert_allclose(p.sim.state.obj_pos.numpy(), envs[0].pipeline.sim.state.obj_pos.numpy(),
+                                       atol=1e-6)
+            palm, _ = re._palm()
+            offset = torch.tensor([*cfgs[k].aim_point, 0.0])
+            on = p.re_on & ~p.palm_hit if cfgs[k].aim_before_hit else p.re_on
+            aim = w * torch.exp(-(re.path_distance(palm + re._wrist_R @ offset) / scale) ** 2) * on
+            np.testing.assert_allclose((out[k][1] - out[0][1]).numpy(), aim.numpy(), atol=1e-5)
+            np.testing.assert_allclose(out[k][3]["log"]["/reward/aim"].item(), aim.mean().item(), rtol=1e-4, atol=1e-7)
+            aims[k].append(aim)
+        before_start.append(~envs[1].pipeline.re_on)
+        after_hit.append(envs[2].pipeline.palm_hit.clone())
+    before_start, after_hit = torch.stack(before_start), torch.stack(after_hit)
+    a1, a2 = torch.stack(aims[1]), torch.stack(aims[2])
+    assert before_start.any() and (a1[before_start] == 0).all()  # nothing before the arm brain starts
+    assert a1.max() > 0.3 * w  # the shipped arm brings the palm near the path
+    assert after_hit.any() and (a2[after_hit] == 0).all() and (a1[after_hit] > 0).any()  # aim_before_hit stops it
+    assert not torch.allclose(a1[~after_hit], a2[~after_hit])  # the aim point moves it
 
 
 def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_path):

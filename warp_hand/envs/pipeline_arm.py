@@ -11,9 +11,11 @@ closes the fingers; the arm goes on moving in the proactive phase), and is paid 
 - at its first palm hit, the reactive environment's flat hit reward: palm_hit_reward + hit_forward_bonus x
   r_forward;
 - aim_weight x exp(-(d / aim_scale)^2) a tick once the arm brain has started (session 49; 0 by default), d the
-  palm centre's distance to the object's remaining ballistic path (ReactiveEnv.path_distance): r_route's
-  range is 60 cm and a path 10 cm off the palm still earns 0.59 of it, while the drops that never touch a
-  sensor pass 9-14 cm from the palm centre (TRAINING.md session 48);
+  distance of aim_point (in the palm's frame; the palm centre by default) to the object's remaining ballistic
+  path (ReactiveEnv.path_distance); with aim_before_hit, only until the first palm hit. r_route's range is 60 cm
+  and a path 10 cm off the palm still earns 0.59 of it, while the drops that never touch a sensor pass 9-14 cm
+  from the palm centre (TRAINING.md session 48); the recorded hand-overs are held most where their path
+  crosses the palm about 3 cm from the centre towards the fingers and along +x (TRAINING.md session 49);
 - -1 when the object goes out of reach before the proactive brain started (r_pos);
 - catch_bonus when an inside sensor touches the object at the end of the proactive phase (the pipeline's
   "held"; the phase ends after hold_s, or when the object is more than 24 cm from the palm once it came near).
@@ -56,7 +58,11 @@ class PipelineArmConfig:
     aim_weight: float = 0.0
     """The aim term's most a tick (session 49; 0: off, as sessions 42-48 trained)."""
     aim_scale: float = 0.05
-    """The aim term's length [m]: a path aim_scale from the palm centre earns 0.37 of aim_weight, 2 aim_scale 0.02."""
+    """The aim term's length [m]: a path aim_scale from the aim point earns 0.37 of aim_weight, 2 aim_scale 0.02."""
+    aim_point: tuple[float, float] = (0.0, 0.0)
+    """The aim term's point in the palm's plane (x, y along the fingers) [m] from the palm centre."""
+    aim_before_hit: bool = False
+    """Pay the aim term only until the object first touches the palm (after it the catch bonus decides)."""
     hold_s: float = 1.0
     """The proactive phase (TimingConfig.hold_s)."""
     seed: int = 0
@@ -65,7 +71,8 @@ class PipelineArmConfig:
     the far targets, where it misses most; untried)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
-        "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE, "hold_s": POSITIVE,
+        "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
+        "aim_point": Limit(lo=-0.1, hi=0.1), "hold_s": POSITIVE,
         "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -88,7 +95,8 @@ class PipelineArmEnv(BatchedVecEnv):
         timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True,
                                  throw_min_reach=c.throw_min_reach)
         self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
-        p.record_path_distance = c.aim_weight > 0
+        if c.aim_weight > 0:
+            p.aim_point = torch.tensor([*c.aim_point, 0.0], device=p.device)
         self.meta = meta
         self.device = p.device
         self.max_episode_length = p.max_episode_length
@@ -129,7 +137,8 @@ class PipelineArmEnv(BatchedVecEnv):
         r_step = p.last_terms[:, 0]  # the reactive step terms, weighted, while the arm brain runs
         r_hit = torch.where(p.last_first_hit, c.palm_hit_reward + c.hit_forward_bonus * p.last_forward, 0.0)
         if c.aim_weight > 0:
-            r_aim = c.aim_weight * torch.exp(-(p.last_path_distance / c.aim_scale) ** 2) * p.last_arm_on
+            on = p.last_arm_on & ~p.last_palm_hit if c.aim_before_hit else p.last_arm_on
+            r_aim = c.aim_weight * torch.exp(-(p.last_path_distance / c.aim_scale) ** 2) * on
         else:
             r_aim = torch.zeros_like(r_step)
         r_repos = p.last_terms[:, 2]

@@ -140,9 +140,10 @@ class TimingEnv(BatchedVecEnv):
         self.pro_period = c.proactive_period_s or 1.0 / pc.decision_hz
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
-        self.record_path_distance = False
-        """Session 49: each step also leaves last_path_distance, the palm's distance to the object's remaining
-        path (ReactiveEnv.path_distance), for envs.pipeline_arm's aim term; off, it is not computed."""
+        self.aim_point: torch.Tensor | None = None
+        """Session 49: a point in the palm's frame (3,) [m] (0: the palm centre); each step then also leaves
+        last_path_distance, its distance to the object's remaining path (ReactiveEnv.path_distance), for
+        envs.pipeline_arm's aim term; None: not computed."""
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
         self._check_policy(proactive, self.pro_obs_dim, pro_actions, "proactive")
@@ -258,8 +259,9 @@ class TimingEnv(BatchedVecEnv):
         # over the pipeline (envs.pipeline_arm); r_forward is 0 without rewards
         self.last_terms, self.last_first_hit, self.last_forward = terms, first_hit, re_terms[:, 2]
         self.last_arm_on = self.re_on.clone()  # before _finish_step resets the ended envs
-        if self.record_path_distance:
-            self.last_path_distance = re.path_distance(palm)
+        self.last_palm_hit = self.palm_hit.clone()
+        if self.aim_point is not None:
+            self.last_path_distance = re.path_distance(palm + re._wrist_R @ self.aim_point)
         return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside,
                                                                     "started_in_window": in_window,
                                                                     "palm_hit": self.palm_hit})
