@@ -37,6 +37,9 @@
 #            "--noise-copies 4 --noise-sigma 0.05", which needs 4x the envs: fewer GRASP_COUNT or GRASP_CANDIDATES)
 #   seeds    session 36: the whole pipeline with the trained timing brain (as `catch`), 2048 throws of each of $SEEDS
 #            (default 15 16 17), for the shipped soft brain and each run the train stage left on the warm machine
+#            (session 49: SEEDS_AIM=G passes `--aim-gain G`, the scripted aim correction on top of the reactive
+#            brain, into seeds_NAME_aimG_sSEED.json; unset, `handover`'s default, off: the brains alone, as every GPU
+#            seeds figure: the shipped 4,333)
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch_frozen.json:
@@ -234,8 +237,9 @@ PY
       [ "$pol" = /tmp/pol_timing ] || pol_dir "$pol" timing=assets/policies/timing; n=${pol#/tmp/pol_}  # pol_timing: its own
       for s in ${SEEDS:-15 16 17}; do
         timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
-          --policies "$pol" > "$OUT/seeds_${n}_s$s.json" 2> "$OUT/seeds_${n}_s$s.err"
-        echo "seeds $n $s: $(head -c 120 "$OUT/seeds_${n}_s$s.json")"
+          --policies "$pol" ${SEEDS_AIM:+--aim-gain $SEEDS_AIM} > "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.json" \
+          2> "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.err"
+        echo "seeds $n ${SEEDS_AIM:+aim $SEEDS_AIM }$s: $(head -c 120 "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.json")"
       done; pack
     done ;;
   esac

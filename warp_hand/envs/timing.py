@@ -36,6 +36,7 @@ from warp_hand.kernels.proactive import proactive_rewards
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
+from .aim_assist import AimAssist
 from .common import BatchedVecEnv
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
 from .proactive import observe as observe_proactive
@@ -97,6 +98,9 @@ class TimingConfig:
     """The nearest throw target to the shoulder [m] (ReactiveConfig.min_reach; targets are drawn uniformly from there
     to 0.9 of the reach, 0.675 m). Session 48: the shipped arm misses most at 0.55 m and beyond, so an arena run may
     train on the far targets alone (e.g. 0.55); `warp-hand catch` and the evaluations keep 0.3."""
+    aim_gain: float = 0.0
+    """Session 49: the share of the aim error the scripted correction (envs.aim_assist) removes a tick on top of the
+    reactive brain's actions, until the first palm hit; 0: off (the brains were all trained so)."""
     arm_in_proactive: str = "brain"
     """What the arm does once the proactive brain has started. "brain" (ours since session 2): the reactive brain
     goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
@@ -105,7 +109,8 @@ class TimingConfig:
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
-        "proactive_start": Limit(choices=("now", "distance")), "arm_in_proactive": Limit(choices=("brain", "still"))}
+        "aim_gain": Limit(0.0, 1.0), "proactive_start": Limit(choices=("now", "distance")),
+        "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -140,6 +145,7 @@ class TimingEnv(BatchedVecEnv):
         self.pro_period = c.proactive_period_s or 1.0 / pc.decision_hz
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
+        self._aim = AimAssist(self.reactive_env, c.aim_gain) if c.aim_gain > 0 else None
         self.aim_point: torch.Tensor | None = None
         """Session 49: a point in the palm's frame (3,) [m] (0: the palm centre); each step then also leaves
         last_path_distance, its distance to the object's remaining path (ReactiveEnv.path_distance), for
@@ -196,7 +202,10 @@ class TimingEnv(BatchedVecEnv):
         re._observe()  # the reactive brain sees this tick's arm and object
         with torch.no_grad():
             arm_on = self.re_on & ~self.pro_on if c.arm_in_proactive == "still" else self.re_on
-            re_act = self.reactive(re.get_observations()["policy"]).clamp(-1, 1) * arm_on[:, None]
+            re_act = self.reactive(re.get_observations()["policy"])
+            if self._aim is not None:  # session 49: the scripted aim correction, until the first palm hit
+                re_act = re_act + self._aim.correction(~self.palm_hit)
+            re_act = re_act.clamp(-1, 1) * arm_on[:, None]
         q_old = re.q.clone()
         re.q.copy_(torch.minimum(torch.maximum(re.q + re_act * np.radians(re.cfg.action_deg), re.qmin), re.qmax))
         moved = (re.q - q_old).abs()

@@ -1,0 +1,70 @@
+"""A scripted aim correction on top of the reactive brain (session 49; TimingConfig.aim_gain, off by default).
+
+The recorded hand-overs of the shipped brains are held most (85%) where the object's path crosses the palm 4-6 cm
+from its centre, about (+3, +3) cm in the palm's frame (x across the palm, y towards the fingers), and 11-43% where it
+crosses 10 cm or more away (12% of them; TRAINING.md session 49). Each tick, while the object is still coming,
+AimAssist adds to the reactive brain's actions a damped least-squares step of the 7 arm angles that moves that palm
+point `gain` of the way to the object's predicted path: its closest approach over the next `horizon` seconds of
+ballistic flight, the palm held still. The Jacobian is by finite differences through the arm's forward kinematics
+(the angles and 7 nudges of them, one batched FK launch of 8 x envs).
+"""
+from __future__ import annotations
+
+import math
+
+import torch
+import warp as wp
+
+from ..arm import ArmFK
+from .reactive import ReactiveEnv, quat_matrix
+
+AIM_POINT = (0.03, 0.03)
+"""The palm point [m] (x, y in the palm's plane, from its centre) the correction brings to the path."""
+
+
+class AimAssist:
+    """correction(mask) -> (env, 7): the step of the reactive environment's arm angles, in action units
+    (ReactiveConfig.action_deg a unit), that moves the aim point `gain` of the way to the path; 0 where mask is
+    off or the path's closest approach is not ahead."""
+
+    def __init__(self, env: ReactiveEnv, gain: float, horizon: float = 0.6, point: tuple[float, float] = AIM_POINT,
+                 damping: float = 0.02, eps: float = 1e-3, deadband: float = 0.0):
+        self.env, self.gain, self.horizon, self.damping, self.eps = env, gain, horizon, damping, eps
+        self.deadband = deadband
+        """[m]: only the part of the aim error beyond this is corrected (0: all of it)."""
+        self.fk = ArmFK(env.arm, env.num_envs * 8, env.wp_device)
+        self.local = env.palm_centre + torch.tensor([*point, 0.0], device=env.device)
+        self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * eps]).to(env.device)  # (8, 7)
+        self.ts = torch.linspace(0.0, horizon, 25, device=env.device)
+
+    def aim_points(self, q: torch.Tensor) -> torch.Tensor:
+        """The aim point in the world at q and at q + eps along each angle: (env, 8, 3)."""
+        n = q.shape[0]
+        qs = (q[:, None] + self.nudges).reshape(n * 8, 7).contiguous()
+        pos, rot = self.fk(wp.from_torch(qs))
+        pos, R = wp.to_torch(pos), quat_matrix(wp.to_torch(rot))
+        return (pos + (R @ self.local[:, None])[..., 0]).reshape(n, 8, 3)
+
+    def path_error(self, aim: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """From the aim point (env, 3) to the nearest point of the object's next `horizon` s of flight (env, 3),
+        and whether that point lies ahead (env,): not the path's start or end."""
+        e, ts = self.env, self.ts
+        path = e.obj_pos[:, None] + e.obj_vel[:, None] * ts[:, None] + 0.5 * e.g * ts[:, None] ** 2
+        a, ab = path[:, :-1], path[:, 1:] - path[:, :-1]
+        t = (((aim[:, None] - a) * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
+        near = a + t[..., None] * ab
+        k = (near - aim[:, None]).norm(dim=-1).argmin(dim=1)
+        rows = torch.arange(len(k), device=k.device)
+        ahead = (ts[k] + t[rows, k] * (ts[1] - ts[0]) > 1e-3) & (k < len(ts) - 2)
+        return near[rows, k] - aim, ahead
+
+    def correction(self, mask: torch.Tensor) -> torch.Tensor:
+        pts = self.aim_points(self.env.q)
+        err, ahead = self.path_error(pts[:, 0])
+        if self.deadband > 0:
+            size = err.norm(dim=1, keepdim=True)
+            err = err * (1.0 - self.deadband / size.clamp(min=1e-9)).clamp(min=0.0)
+        J = ((pts[:, 1:] - pts[:, :1]) / self.eps).transpose(1, 2)  # (env, 3, 7)
+        JJt = J @ J.transpose(1, 2) + self.damping ** 2 * torch.eye(3, device=J.device)
+        dq = (J.transpose(1, 2) @ torch.linalg.solve(JJt, err[..., None]))[..., 0] * self.gain
+        return dq / math.radians(self.env.cfg.action_deg) * (mask & ahead)[:, None]
