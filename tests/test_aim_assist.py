@@ -76,11 +76,15 @@ def test_catch_runs_the_correction_by_its_flag(tmp_path, capsys):
     for g in ("0", "0.3"):
         out = tmp_path / g
         assert main(["catch", "--hand", "skeleton", "--meta", "heuristic", "--out", str(out), "--no-video",
-                     "--no-progress", "--aim-gain", g]) == 0
-        assert json.loads((out / "summary.json").read_text())["aim_gain"] == float(g)
+                     "--no-progress", "--aim-gain", g, "--aim-deadband", "0.01"]) == 0
+        summary = json.loads((out / "summary.json").read_text())
+        assert (summary["aim_gain"], summary["aim_deadband_m"]) == (float(g), 0.01)
         arms[g] = np.load(out / "frames.npz")["arm_q"]
     n = min(len(arms["0"]), len(arms["0.3"]))
     assert np.abs(arms["0"][:n] - arms["0.3"][:n]).max() > 1e-3
     with pytest.raises(SystemExit):
         main(["catch", "--out", str(tmp_path / "bad"), "--no-progress", "--aim-gain", "2"])
     assert "--aim-gain must be within 0 to 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["catch", "--out", str(tmp_path / "bad"), "--no-progress", "--aim-deadband", "-0.1"])
+    assert "--aim-deadband must be within 0 to 0.3 m" in capsys.readouterr().err

@@ -47,7 +47,7 @@ def main(argv) -> int:
     for i, (_, h) in enumerate(data):
         ax.annotate(f"{h:g}", (i, h), textcoords="offset points", xytext=(0, 6), ha="center", fontsize=7)
     ax.set_xticks(list(x), [label for label, _ in data], fontsize=8)
-    ax.set_xlabel("the session whose brain the row adds (TRAINING.md's table, in order)")
+    ax.set_xlabel("the session whose brain the row adds (s49: the scripted aim correction; TRAINING.md's table)")
     ax.set_ylabel("% of 2,560 throws of 2-3 m")
     ax.set_ylim(0, 100)
     ax.grid(True, alpha=0.3)

@@ -1,7 +1,8 @@
-"""The default gain of the scripted aim correction (warp_hand.envs.aim_assist) that `warp-hand catch --aim-gain` and
-`warp-hand handover --aim-gain` run on top of the reactive brain, in a module of its own so that their command lines
-can show it without importing torch. 0: off, the trained brains alone. Session 49 measured gains of 0.05 to 0.3 on
-the CPU, 0.1 best (+0.9 points over 11 seeds, 9 up and 2 down; TRAINING.md session 49), not yet on the GPU's seeds,
-so the default stays off until a GPU run confirms it."""
+"""The defaults of the scripted aim correction (warp_hand.envs.aim_assist) that `warp-hand catch` and `warp-hand
+handover` run on top of the reactive brain (--aim-gain, --aim-deadband), in a module of their own so that the command
+lines can show them without importing torch. Session 49 (CPU, 512 throws a seed against the brains alone): gain 0.3
+with a 5 cm deadband held more on 10 of 11 seeds, gain 0.1 with none on 12 of 17, gain 0.3 with none fewer (TRAINING.md
+session 49); not yet measured on the GPU's seeds."""
 
-DEFAULT_AIM_GAIN = 0.0
+DEFAULT_AIM_GAIN = 0.3
+DEFAULT_AIM_DEADBAND = 0.05

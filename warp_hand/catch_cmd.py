@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .aim_gain import DEFAULT_AIM_GAIN
+from .aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
 from .asset_files import HAND_KINDS
 from .evaluation import SHAPES
 from .output_dir import check_out_dir, staged_output
@@ -51,9 +51,12 @@ def add_parser(sub) -> None:
     c.add_argument("--try-std", type=float, nargs=2, default=(0.2, 0.2), metavar=("ARM", "FINGERS"),
                    help="the spread of those offsets on the reactive and the proactive actions (default 0.2 0.2)")
     c.add_argument("--aim-gain", type=float, default=DEFAULT_AIM_GAIN, metavar="G",
-                   help="a scripted aim correction on top of the reactive brain: the share of the palm's aim error "
-                        f"it removes a tick until the object touches the palm (default {DEFAULT_AIM_GAIN:g}: off, the "
-                        "trained brains alone; 0.1 measured best, TRAINING.md session 49)")
+                   help="the scripted aim correction on top of the reactive brain: the share of the palm's aim error "
+                        f"it removes a tick until the object touches the palm (default {DEFAULT_AIM_GAIN:g}; 0: off, "
+                        "the trained brains alone; TRAINING.md session 49)")
+    c.add_argument("--aim-deadband", type=float, default=DEFAULT_AIM_DEADBAND, metavar="M",
+                   help="the correction acts on the aim error beyond this [m] only (default "
+                        f"{DEFAULT_AIM_DEADBAND:g})")
     c.add_argument("--no-progress", action="store_true")
 
 
@@ -68,6 +71,8 @@ def check_args(a) -> None:
         raise CatchError(f"--tries must be within 1 to 64, not {a.tries}")
     if not 0.0 <= a.aim_gain <= 1.0:
         raise CatchError(f"--aim-gain must be within 0 to 1, not {a.aim_gain}")
+    if not 0.0 <= a.aim_deadband <= 0.3:
+        raise CatchError(f"--aim-deadband must be within 0 to 0.3 m, not {a.aim_deadband}")
     if min(a.try_std) < 0 or max(a.try_std) > 1:
         raise CatchError(f"--try-std must be within 0 to 1, not {' '.join(map(str, a.try_std))}")
     why = check_out_dir(a.out)
@@ -112,7 +117,7 @@ def run_catch_cmd(a) -> int:
             bar.refresh()
 
     kw = dict(hand=a.hand, device=a.device, record=record, fps=a.fps, seed=a.seed, progress=progress,
-              aim_gain=a.aim_gain)
+              aim_gain=a.aim_gain, aim_deadband=a.aim_deadband)
     if a.tries > 1:
         run = run_tries(throws, *brains, tries=a.tries, std=tuple(a.try_std), **kw)
     else:
@@ -158,7 +163,8 @@ def _write_outputs(tmp: Path, a, run: dict, throws, videos: int, batch: bool) ->
     meta = {"hand": a.hand, "meta": a.meta, "proactive": a.proactive, "policies": a.policies or "shipped",
             "seed": a.seed, "device": a.device, "fps": a.fps, "sim_s": run["sim_s"], "wall_s": run["wall_s"],
             "real_time_factor": run["real_time_factor"], "num_envs": len(throws) * a.tries, "tries": a.tries,
-            "try_std": list(a.try_std) if a.tries > 1 else None, "aim_gain": a.aim_gain}
+            "try_std": list(a.try_std) if a.tries > 1 else None, "aim_gain": a.aim_gain,
+            "aim_deadband_m": a.aim_deadband}
     rec = frames["q"].shape[1]  # recorded envs
     np.savez_compressed(tmp / "frames.npz", joint_names=np.array(spec.link_names), **frames)
     written.append("frames.npz")

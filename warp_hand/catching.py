@@ -148,14 +148,15 @@ class Recorder:
 
 def run_catches(throws: list[Throw], reactive, proactive, meta, hand: str = "soft", device: str = "cpu",
                 record: int = 1, fps: float = 60.0, max_s: float = 3.0, seed: int = 0, progress=None,
-                aim_gain: float = 0.0) -> dict:
+                aim_gain: float = 0.0, aim_deadband: float = 0.0) -> dict:
     """Run the pipeline on the throws as parallel envs; returns per-env results and the frames of the first
     `record` envs. An env's episode ends as the timing environment ends it (caught = an inside sensor
-    touches the object when the proactive phase ends); frames go on until every env has ended. aim_gain:
-    TimingConfig.aim_gain, the scripted aim correction on top of the reactive brain (0: the brains alone)."""
+    touches the object when the proactive phase ends); frames go on until every env has ended. aim_gain,
+    aim_deadband: TimingConfig's, the scripted aim correction on top of the reactive brain (gain 0: the brains
+    alone)."""
     n = len(throws)
     env = TimingEnv(n, reactive, proactive, device, catching_config(meta, hand=hand, seed=seed, max_s=max_s,
-                                                                     aim_gain=aim_gain))
+                                                                     aim_gain=aim_gain, aim_deadband=aim_deadband))
     env.auto_reset = False
     t = lambda x, dt=torch.float32: torch.as_tensor(np.asarray(x), dtype=dt)  # noqa: E731
     env.set_throws(t([th.shape for th in throws], torch.long), t([th.start for th in throws]),

@@ -101,6 +101,8 @@ class TimingConfig:
     aim_gain: float = 0.0
     """Session 49: the share of the aim error the scripted correction (envs.aim_assist) removes a tick on top of the
     reactive brain's actions, until the first palm hit; 0: off (the brains were all trained so)."""
+    aim_deadband: float = 0.0
+    """Session 49: the correction acts only on the part of the aim error beyond this [m] (AimAssist.deadband)."""
     arm_in_proactive: str = "brain"
     """What the arm does once the proactive brain has started. "brain" (ours since session 2): the reactive brain
     goes on moving it. "still": it stops where it is (the thesis's timing chart has the reactive process complete
@@ -109,7 +111,8 @@ class TimingConfig:
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
-        "aim_gain": Limit(0.0, 1.0), "proactive_start": Limit(choices=("now", "distance")),
+        "aim_gain": Limit(0.0, 1.0), "aim_deadband": Limit(0.0, 0.3),
+        "proactive_start": Limit(choices=("now", "distance")),
         "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -145,7 +148,7 @@ class TimingEnv(BatchedVecEnv):
         self.pro_period = c.proactive_period_s or 1.0 / pc.decision_hz
         pro_actions = self._pro_actions.num_actions
         self._skip_idle_proactive = self.model.device.is_cpu
-        self._aim = AimAssist(self.reactive_env, c.aim_gain) if c.aim_gain > 0 else None
+        self._aim = AimAssist(self.reactive_env, c.aim_gain, deadband=c.aim_deadband) if c.aim_gain > 0 else None
         self.aim_point: torch.Tensor | None = None
         """Session 49: a point in the palm's frame (3,) [m] (0: the palm centre); each step then also leaves
         last_path_distance, its distance to the object's remaining path (ReactiveEnv.path_distance), for
