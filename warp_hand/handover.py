@@ -226,7 +226,7 @@ def main(argv=None) -> int:
                                                                                aim_gain=a.aim_gain,
                                                                                aim_deadband=a.aim_deadband))
     m = measure(env, meta)
-    print(json.dumps(summarize(m)))
+    print(json.dumps(summarize(m) | {"aim_gain": a.aim_gain, "aim_deadband_m": a.aim_deadband}))
     if a.record:
         entries = bank_entries(m)
         if not len(entries["shape"]):

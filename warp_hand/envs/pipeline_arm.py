@@ -68,7 +68,7 @@ class PipelineArmConfig:
     seed: int = 0
     throw_min_reach: float = ReactiveConfig.min_reach
     """The nearest throw target to the shoulder [m] (TimingConfig.throw_min_reach; session 48: 0.55 trains the arm on
-    the far targets, where it misses most; untried)."""
+    the far targets, where it misses most; session 49: level, TRAINING.md)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
         "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
