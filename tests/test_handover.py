@@ -120,6 +120,6 @@ def test_record_keeps_stdout_one_json_document(tmp_path, capsys):
     io = capsys.readouterr()
     summary = json.loads(io.out)
     assert code == 0 and summary["proactive_started"] >= 1, "the test needs a throw whose proactive brain started"
-    assert (summary["aim_gain"], summary["aim_deadband_m"]) == (0.3, 0.05)  # the defaults, as `catch` runs them
+    assert (summary["aim_gain"], summary["aim_deadband_m"]) == (0.5, 0.05)  # the defaults, as `catch` runs them
     assert f"{summary['proactive_started']} hand-overs written to {out}" in io.err
     assert HandoverBank(str(out), 4, "cpu").size == summary["proactive_started"]

@@ -1,10 +1,11 @@
 """Session 49: the whole pipeline with the scripted aim correction (warp_hand/envs/aim_assist.py) on top of the
 trained reactive brain, at a chosen gain, horizon and aim point, for sweeps:
 
-    python tools/aim_assist.py --throws 512 --hand soft --seed 5 --gain 0.1 [--policies DIR] [--json OUT]
+    python tools/aim_assist.py --throws 512 --seed 5 --gain 0.3 --deadband 0.05 [--policies DIR] [--json OUT]
 
 prints `warp-hand handover`'s JSON (held, aim_offset_m, ...) with the settings; --gain 0 is the plain pipeline.
-`warp-hand handover --aim-gain G` and `warp-hand catch --aim-gain G` run the default horizon and point.
+`warp-hand handover` and `warp-hand catch` run it by default (--aim-gain, --aim-deadband) at the default horizon
+and point; session 49's sweep is in reports/gpu-2026-12-25-s49/assist_cpu/.
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import sys
 def main(argv=None) -> int:
     import torch
 
+    from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
     from warp_hand.catching import catching_config
     from warp_hand.envs.aim_assist import AIM_POINT, AimAssist
     from warp_hand.envs.timing import TimingEnv
@@ -28,10 +30,12 @@ def main(argv=None) -> int:
     p.add_argument("--policies", default=None)
     p.add_argument("--device", default="cpu")
     p.add_argument("--seed", type=int, default=5)
-    p.add_argument("--gain", type=float, default=0.1, help="the share of the aim error corrected a tick (0: off)")
+    p.add_argument("--gain", type=float, default=DEFAULT_AIM_GAIN,
+                   help="the share of the aim error corrected a tick (0: off; default `catch`'s)")
     p.add_argument("--horizon", type=float, default=0.6, help="how far ahead the path is searched [s]")
     p.add_argument("--point", type=float, nargs=2, default=AIM_POINT, help="the aim point in the palm plane [m]")
-    p.add_argument("--deadband", type=float, default=0.0, help="only the aim error beyond this is corrected [m]")
+    p.add_argument("--deadband", type=float, default=DEFAULT_AIM_DEADBAND,
+                   help="only the aim error beyond this is corrected [m] (default `catch`'s)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     reactive, proactive, meta = load_brains(a.policies, a.hand, "trained", "trained", a.seed, None)

@@ -38,7 +38,7 @@
 #   seeds    session 36: the whole pipeline with the trained timing brain (as `catch`), 2048 throws of each of $SEEDS
 #            (default 15 16 17), for the shipped soft brain and each run the train stage left on the warm machine
 #            (session 49: `handover` runs the scripted aim correction on top of the reactive brain by default,
-#            --aim-gain 0.3 --aim-deadband 0.05, as `catch`; SEEDS_AIM=G passes `--aim-gain G` into
+#            --aim-gain 0.5 --aim-deadband 0.05, as `catch`; SEEDS_AIM=G passes `--aim-gain G` into
 #            seeds_NAME_aimG_sSEED.json: SEEDS_AIM=0 is the brains alone, as every GPU seeds figure before session 49,
 #            the shipped 4,333; the bank stage records with the default, as `catch` runs it)
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
