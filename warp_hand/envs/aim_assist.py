@@ -3,7 +3,7 @@ default there; `warp-hand catch` and `warp-hand handover` run it, warp_hand.aim_
 
 The recorded hand-overs of the shipped brains are held most (85%) where the object's path crosses the palm 4-6 cm
 from its centre, about (+3, +3) cm in the palm's frame (x across the palm, y towards the fingers), and 11-43% where it
-crosses 10 cm or more away (12% of them; TRAINING.md session 49). Each tick, while the object is still coming,
+crosses 10 cm or more away (14% of them; TRAINING.md session 49). Each tick, while the object is still coming,
 AimAssist adds to the reactive brain's actions a damped least-squares step of the 7 arm angles that moves that palm
 point `gain` of the way to the object's predicted path (its closest approach over the next `horizon` seconds of
 ballistic flight, the palm held still), or with a deadband `gain` of the part of the miss beyond it: without one,
