@@ -50,8 +50,9 @@ def test_the_deadband_leaves_small_errors_alone():
     for _ in range(30):
         env.step(torch.zeros(64, 7))
     on = torch.ones(64, dtype=torch.bool)
-    full = AimAssist(env, 0.5).correction(on)
-    err, _ = AimAssist(env, 0.5).path_error(AimAssist(env, 0.5).aim_points(env.q)[:, 0])
+    plain = AimAssist(env, 0.5)
+    full = plain.correction(on)
+    err, _ = plain.path_error(plain.aim_points(env.q)[:, 0])
     size = err.norm(dim=1)
     d = float(size[full.abs().sum(1) > 0].median())
     banded = AimAssist(env, 0.5, deadband=d).correction(on)

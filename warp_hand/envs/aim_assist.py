@@ -19,7 +19,7 @@ import torch
 import warp as wp
 
 from ..arm import ArmFK
-from .reactive import ReactiveEnv, quat_matrix
+from .reactive import ReactiveEnv, nearest_on_segments, quat_matrix
 
 AIM_POINT = (0.03, 0.03)
 """The palm point [m] (x, y in the palm's plane, from its centre) the correction brings to the path."""
@@ -51,11 +51,8 @@ class AimAssist:
     def path_error(self, aim: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """From the aim point (env, 3) to the nearest point of the object's next `horizon` s of flight (env, 3),
         and whether that point lies ahead (env,): not the path's start or end."""
-        e, ts = self.env, self.ts
-        path = e.obj_pos[:, None] + e.obj_vel[:, None] * ts[:, None] + 0.5 * e.g * ts[:, None] ** 2
-        a, ab = path[:, :-1], path[:, 1:] - path[:, :-1]
-        t = (((aim[:, None] - a) * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
-        near = a + t[..., None] * ab
+        ts = self.ts
+        near, t = nearest_on_segments(self.env.ballistic(ts), aim)
         k = (near - aim[:, None]).norm(dim=-1).argmin(dim=1)
         rows = torch.arange(len(k), device=k.device)
         ahead = (ts[k] + t[rows, k] * (ts[1] - ts[0]) > 1e-3) & (k < len(ts) - 2)

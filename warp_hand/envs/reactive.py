@@ -330,18 +330,20 @@ class ReactiveEnv(BatchedVecEnv):
         """The object's next 2 s of ballistic flight: times (81,), points (env, 81, 3) and whether each lies
         within the reach (env, 81)."""
         ts = torch.linspace(0.0, 2.0, 81, device=self.device)
-        path = self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
+        path = self.ballistic(ts)
         return ts, path, (path - self.shoulder).norm(dim=-1) <= self.cfg.reach
+
+    def ballistic(self, ts: torch.Tensor) -> torch.Tensor:
+        """The object's positions ts (T,) [s] from now on its ballistic flight: (env, T, 3)."""
+        return self.obj_pos[:, None] + self.obj_vel[:, None] * ts[:, None] + 0.5 * self.g * ts[:, None] ** 2
 
     def path_distance(self, palm: torch.Tensor) -> torch.Tensor:
         """The palm centre's distance [m] to the object's next 2 s of ballistic flight (env,), to the segments
         between _flight's points (route()'s distance is to the points themselves, 25 ms apart: up to half a step off,
         6 cm at 5 m/s; the chords are off the parabola by g dt^2 / 8, under 1 mm)."""
         _, path, _ = self._flight()
-        a, ab = path[:, :-1], path[:, 1:] - path[:, :-1]
-        rel = palm[:, None] - a
-        t = ((rel * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
-        return (rel - t[..., None] * ab).norm(dim=-1).min(dim=1).values
+        near, _ = nearest_on_segments(path, palm)
+        return (near - palm[:, None]).norm(dim=-1).min(dim=1).values
 
     def reachable_ahead(self) -> torch.Tensor:
         """Whether any point of the object's next 2 s of flight lies within the reach (env,), as route() finds."""
@@ -436,6 +438,14 @@ class ReactiveEnv(BatchedVecEnv):
             R = R @ axis_angle_matrix(torch.as_tensor(self.arm.dof_axis[k], dtype=torch.float32, device=self.device),
                                       self.q[:, k])
         return (R @ torch.as_tensor(self.arm.dof_offset[3], dtype=torch.float32, device=self.device)[:, None])[..., 0]
+
+
+def nearest_on_segments(path: torch.Tensor, point: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """The point nearest to `point` (env, 3) on each segment between consecutive points of `path` (env, T, 3):
+    (env, T - 1, 3), and how far along its segment it lies (env, T - 1; 0 to 1)."""
+    a, ab = path[:, :-1], path[:, 1:] - path[:, :-1]
+    t = (((point[:, None] - a) * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
+    return a + t[..., None] * ab, t
 
 
 def quat_matrix(q: torch.Tensor) -> torch.Tensor:

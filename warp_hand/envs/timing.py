@@ -151,8 +151,8 @@ class TimingEnv(BatchedVecEnv):
         self._aim = AimAssist(self.reactive_env, c.aim_gain, deadband=c.aim_deadband) if c.aim_gain > 0 else None
         self.aim_point: torch.Tensor | None = None
         """Session 49: a point in the palm's frame (3,) [m] (0: the palm centre); each step then also leaves
-        last_path_distance, its distance to the object's remaining path (ReactiveEnv.path_distance), for
-        envs.pipeline_arm's aim term; None: not computed."""
+        last_path_distance, its distance to the object's remaining path (ReactiveEnv.path_distance), and
+        last_arm_on / last_palm_hit, for envs.pipeline_arm's aim term; None: not computed."""
         self.pro_obs_dim = ProactiveEnv.obs_size(self.model)
         self._check_policy(reactive, self.reactive_env.obs_dim, 7, "reactive")
         self._check_policy(proactive, self.pro_obs_dim, pro_actions, "proactive")
@@ -270,9 +270,8 @@ class TimingEnv(BatchedVecEnv):
         # this tick's terms, the episode's first palm contact and r_forward, for an env that pays its own rewards
         # over the pipeline (envs.pipeline_arm); r_forward is 0 without rewards
         self.last_terms, self.last_first_hit, self.last_forward = terms, first_hit, re_terms[:, 2]
-        self.last_arm_on = self.re_on.clone()  # before _finish_step resets the ended envs
-        self.last_palm_hit = self.palm_hit.clone()
-        if self.aim_point is not None:
+        if self.aim_point is not None:  # for envs.pipeline_arm's aim term, before _finish_step resets the ended envs
+            self.last_arm_on, self.last_palm_hit = self.re_on.clone(), self.palm_hit.clone()
             self.last_path_distance = re.path_distance(palm + re._wrist_R @ self.aim_point)
         return self._finish_step(reward, terms, TERMS, terminated, {"held_at_end": pro_end & inside,
                                                                     "started_in_window": in_window,
