@@ -106,6 +106,34 @@ def test_the_aim_term_pays_for_the_palm_near_the_remaining_path():
     assert not torch.allclose(a1[~after_hit], a2[~after_hit])  # the aim point moves it
 
 
+def test_the_aim_correction_inside_the_arena_moves_the_arm_on_top_of_the_learner():
+    """Session 50: with aim_gain the arena's pipeline runs the scripted aim correction (TimingConfig.aim_gain), so the
+    learner's actions are a residual: with zero actions the arm moves by the correction alone, one action unit
+    (ReactiveConfig.action_deg) per unit of it, once the arm brain has started and until the first palm hit."""
+    import math
+
+    _, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
+    n = 4
+    env = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=6, aim_gain=0.5))
+    env.auto_reset = False
+    p = env.pipeline
+    re = p.reactive_env
+    assert p._aim is not None and p._aim.gain == 0.5 and p._aim.deadband == 0.0
+    moved_steps = 0
+    for _ in range(40):
+        p._sync_object_to_reactive()
+        expected = p._aim.correction(~p.palm_hit).clamp(-1, 1)
+        q0 = re.q.clone()
+        env.step(torch.zeros(n, 7))
+        want = torch.minimum(torch.maximum(q0 + expected * math.radians(re.cfg.action_deg) * p.re_on[:, None],
+                                           re.qmin), re.qmax)
+        np.testing.assert_allclose(re.q.numpy(), want.numpy(), atol=1e-6)
+        moved_steps += int(((re.q - q0).abs().sum(1) > 1e-6).sum())
+    assert moved_steps > 10  # the correction does move the arm
+    plain = PipelineArmEnv(n, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=6))
+    assert plain.pipeline._aim is None
+
+
 def test_training_in_the_pipeline_arena_starts_from_a_reactive_checkpoint(tmp_path):
     """--init from a reactive run trains the reactive learner in the pipeline arena (the shipped proactive and
     timing brains, skeleton hand); its checkpoint resumes; the arena is for the reactive learner only."""

@@ -41,6 +41,8 @@
 #            --aim-gain 0.5 --aim-deadband 0.05, as `catch`; SEEDS_AIM=G passes `--aim-gain G` into
 #            seeds_NAME_aimG_sSEED.json: SEEDS_AIM=0 is the brains alone, as every GPU seeds figure before session 49,
 #            the shipped 4,333; the bank stage records with the default, as `catch` runs it)
+#   assist   session 50: tools/aim_assist.py's settings of the scripted aim correction swept on $SEEDS at 2048 throws,
+#            $ASSIST_PAR (default 4) runs side by side; ASSIST_GRID="name:gain:deadband:horizon:px:py ..."
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch_frozen.json:
@@ -242,6 +244,23 @@ PY
           2> "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.err"
         echo "seeds $n ${SEEDS_AIM:+aim $SEEDS_AIM }$s: $(head -c 120 "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.json")"
       done; pack
+    done ;;
+  assist)  # session 50: tools/aim_assist.py's sweep of the scripted aim correction, 2048 throws of each of $SEEDS with
+    # the shipped brains, $ASSIST_PAR runs at a time; ASSIST_GRID="name:gain:deadband:horizon:px:py ..." ->
+    # assist_NAME_sSEED.json (gain 0: the brains alone)
+    grid=${ASSIST_GRID:-"off:0:0.05:0.6:0.03:0.03 base:0.5:0.05:0.6:0.03:0.03"}
+    for g in $grid; do for s in ${SEEDS:-15 16 17}; do echo "$g:$s"; done; done \
+      | xargs -P "${ASSIST_PAR:-4}" -I{} bash -c 'IFS=: read -r n g d h x y s <<< "{}"
+          timeout 240 python tools/aim_assist.py --throws ${ASSIST_THROWS:-2048} --device ${ASSIST_DEVICE:-cuda} --seed $s --gain $g --deadband $d \
+            --horizon $h --point $x $y > "$OUT/assist_${n}_s$s.json" 2> "$OUT/assist_${n}_s$s.err"'
+    for g in $grid; do
+      n=${g%%:*}
+      python - "$n" $OUT/assist_${n}_s*.json <<'PY'
+import json, sys
+rs = [json.loads(t.splitlines()[-1]) for t in (open(f).read().strip() for f in sys.argv[2:]) if t.endswith("}")]
+held = sum(round(r["held"] * r["envs"]) for r in rs)
+print(f"assist {sys.argv[1]}: {held} of {sum(r['envs'] for r in rs)} ({len(rs)} seeds)")
+PY
     done ;;
   esac
   pack

@@ -25,6 +25,9 @@ step costs as much as a tick of the whole pipeline. The bonus comes about a seco
 with Table 6.1's gamma 0.9 it is worth 0.002 of itself there, so this environment wants a gamma near 0.98
 (0.3 after 60 ticks; the config file's "gamma").
 
+With aim_gain (session 50) the pipeline runs the scripted aim correction (envs.aim_assist) on top of the learner, as
+`catch` runs the shipped arm: the learner is then a residual on it.
+
 Observations and actions are the reactive environment's (ReactiveEnv.obs_size(), 7), so a reactive checkpoint
 (--init) and the exported policy.pt fit both environments.
 """
@@ -63,6 +66,11 @@ class PipelineArmConfig:
     """The aim term's point in the palm's plane (x, y along the fingers) [m] from the palm centre."""
     aim_before_hit: bool = False
     """Pay the aim term only until the object first touches the palm (after it the catch bonus decides)."""
+    aim_gain: float = 0.0
+    """Session 50: the scripted aim correction inside the arena (TimingConfig.aim_gain, envs.aim_assist; 0: off, as
+    sessions 42-49 trained): the learner's actions are then a residual on top of it, as `catch` runs the arm."""
+    aim_deadband: float = 0.0
+    """Session 50: TimingConfig.aim_deadband [m] for the correction above."""
     hold_s: float = 1.0
     """The proactive phase (TimingConfig.hold_s)."""
     seed: int = 0
@@ -72,7 +80,8 @@ class PipelineArmConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
         "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
-        "aim_point": Limit(lo=-0.1, hi=0.1), "hold_s": POSITIVE,
+        "aim_point": Limit(lo=-0.1, hi=0.1), "aim_gain": Limit(0.0, 1.0),
+        "aim_deadband": Limit(0.0, 0.3), "hold_s": POSITIVE,
         "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
@@ -93,7 +102,7 @@ class PipelineArmEnv(BatchedVecEnv):
         # the pipeline as `catch` runs it (a start outside the window does not end the throw), with the step
         # rewards computed: its r_reactive is this env's step term
         timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True,
-                                 throw_min_reach=c.throw_min_reach)
+                                 throw_min_reach=c.throw_min_reach, aim_gain=c.aim_gain, aim_deadband=c.aim_deadband)
         self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
         if c.aim_weight > 0:
             p.aim_point = torch.tensor([*c.aim_point, 0.0], device=p.device)
