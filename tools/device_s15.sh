@@ -248,7 +248,7 @@ PY
   assist)  # session 50: tools/aim_assist.py's sweep of the scripted aim correction, 2048 throws of each of $SEEDS with
     # the shipped brains, $ASSIST_PAR runs at a time; ASSIST_GRID="name:gain:deadband:horizon:px:py ..." ->
     # assist_NAME_sSEED.json (gain 0: the brains alone)
-    grid=${ASSIST_GRID:-"off:0:0.05:0.6:0.03:0.03 base:0.5:0.05:0.6:0.03:0.03"}
+    grid=${ASSIST_GRID:-"off:0:0.05:0.6:0.01:0.01 p11:0.5:0.05:0.6:0.01:0.01"}
     for g in $grid; do for s in ${SEEDS:-15 16 17}; do echo "$g:$s"; done; done \
       | xargs -P "${ASSIST_PAR:-4}" -I{} bash -c 'IFS=: read -r n g d h x y s <<< "{}"
           timeout 240 python tools/aim_assist.py --throws ${ASSIST_THROWS:-2048} --device ${ASSIST_DEVICE:-cuda} --seed $s --gain $g --deadband $d \

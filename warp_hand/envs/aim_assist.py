@@ -2,12 +2,15 @@
 default there; `warp-hand catch` and `warp-hand handover` run it, warp_hand.aim_gain's defaults).
 
 The recorded hand-overs of the shipped brains are held most (85%) where the object's path crosses the palm 4-6 cm
-from its centre, about (+3, +3) cm in the palm's frame (x across the palm, y towards the fingers), and 11-43% where it
-crosses 10 cm or more away (14% of them; TRAINING.md session 49). Each tick, while the object is still coming,
-AimAssist adds to the reactive brain's actions a damped least-squares step of the 7 arm angles that moves that palm
-point `gain` of the way to the object's predicted path (its closest approach over the next `horizon` seconds of
-ballistic flight, the palm held still), or with a deadband `gain` of the part of the miss beyond it: without one,
-small misses, where the soft brain expects its hand-overs, are moved too, and at gain 0.3 that holds fewer. The
+from its centre, and 11-43% where it crosses 10 cm or more away (14% of them; TRAINING.md session 49). Each tick,
+while the object is still coming, AimAssist adds to the reactive brain's actions a damped least-squares step of the 7
+arm angles that moves a palm point (AIM_POINT) `gain` of the way to the object's predicted path (its closest approach
+over the next `horizon` seconds of ballistic flight, the palm held still), or with a deadband `gain` of the part of
+the miss beyond it: without one, small misses, where the soft brain expects its hand-overs, are moved too, and at gain
+0.3 that holds fewer. With the 5 cm deadband the correction leaves every path within 5 cm of the point alone, so the
+point is the centre of the disc the large misses are pulled to: session 49 took (+3, +3) cm, where the hand-overs
+are held most; session 50's GPU sweep found (+1, +1) cm holds more (+0.95 points on 12 held-out seeds, each ahead;
+TRAINING.md session 50), a disc that reaches 6.4 cm from the palm centre at most. The
 Jacobian is by finite differences through the arm's forward kinematics (the angles and 7 nudges of them, one batched
 FK launch of 8 x envs).
 """
@@ -21,8 +24,9 @@ import warp as wp
 from ..arm import ArmFK
 from .reactive import ReactiveEnv, nearest_on_segments, quat_matrix
 
-AIM_POINT = (0.03, 0.03)
-"""The palm point [m] (x, y in the palm's plane, from its centre) the correction brings to the path."""
+AIM_POINT = (0.01, 0.01)
+"""The palm point [m] (x across the palm, y towards the fingers, from its centre) the correction brings to the path
+(session 50; (0.03, 0.03) in session 49)."""
 
 
 class AimAssist:
