@@ -29,6 +29,12 @@ AIM_POINT = (0.01, 0.01)
 (session 50; (0.03, 0.03) in session 49)."""
 
 
+def solve_spd(A: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """A^-1 b for a batch of symmetric positive definite A (J J^T + damping^2 I is one): torch.linalg.solve_ex
+    without its error check, which on CUDA would read the solver's status back to the host every tick (session 50)."""
+    return torch.linalg.solve_ex(A, b, check_errors=False)[0]
+
+
 class AimAssist:
     """correction(mask) -> (env, 7): the step of the reactive environment's arm angles, in action units
     (ReactiveConfig.action_deg a unit), that moves the aim point `gain` of the way to the path; 0 where mask is
@@ -70,5 +76,5 @@ class AimAssist:
             err = err * (1.0 - self.deadband / size.clamp(min=1e-9)).clamp(min=0.0)
         J = ((pts[:, 1:] - pts[:, :1]) / self.eps).transpose(1, 2)  # (env, 3, 7)
         JJt = J @ J.transpose(1, 2) + self.damping ** 2 * torch.eye(3, device=J.device)
-        dq = (J.transpose(1, 2) @ torch.linalg.solve(JJt, err[..., None]))[..., 0] * self.gain
+        dq = (J.transpose(1, 2) @ solve_spd(JJt, err[..., None]))[..., 0] * self.gain
         return dq / math.radians(self.env.cfg.action_deg) * (mask & ahead)[:, None]
