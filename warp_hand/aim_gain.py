@@ -2,7 +2,10 @@
 handover` run on top of the reactive brain (--aim-gain, --aim-deadband), in a module of their own so that the command
 lines can show them without importing torch. Session 49 (CPU, 512 throws a seed against the brains alone, 17 seeds):
 with a 5 cm deadband gain 0.5 held more on all 17 (+1.7 points), 0.3 on 16 (+1.4), 1.0 on 15 (+1.8); gain 0.1 with
-none on 12 (+0.9), 0.3 with none fewer on seed 5 (TRAINING.md session 49); not yet measured on the GPU's seeds."""
+none on 12 (+0.9), 0.3 with none fewer on seed 5 (TRAINING.md session 49). Session 50 (GPU, 2,048 throws a seed):
++1.9 points over the brains alone on seeds 15-17; with the aim point moved to (+1, +1) cm (envs.aim_assist.AIM_POINT)
+deadbands of 3 and 7 cm held 3.7-4.0 and 2.1-2.3 points fewer than 5 cm, gains 0.3 and 0.7 about as much as 0.5 (seeds
+28-33), 1.0 0.7-0.9 points fewer (seeds 15-21)."""
 
 DEFAULT_AIM_GAIN = 0.5
 DEFAULT_AIM_DEADBAND = 0.05
