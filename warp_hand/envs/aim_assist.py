@@ -7,12 +7,12 @@ while the object is still coming, AimAssist adds to the reactive brain's actions
 arm angles that moves a palm point (AIM_POINT) `gain` of the way to the object's predicted path (its closest approach
 over the next `horizon` seconds of ballistic flight, the palm held still), or with a deadband `gain` of the part of
 the miss beyond it: without one, small misses, where the soft brain expects its hand-overs, are moved too, and at gain
-0.3 that holds fewer. With the 5 cm deadband the correction leaves every path within 5 cm of the point alone, so the
-point is the centre of the disc the large misses are pulled to: session 49 took (+3, +3) cm, where the hand-overs
+0.3 that holds fewer. With the 5 cm deadband the correction leaves every path within 5 cm of the point alone and
+brings the others to that ball's edge, so the point is its centre: session 49 took (+3, +3) cm, where the hand-overs
 are held most; session 50's GPU sweep found (+1, +1) cm holds more (+0.95 points on 12 held-out seeds, each ahead;
-TRAINING.md session 50), a disc that reaches 6.4 cm from the palm centre at most. The
-Jacobian is by finite differences through the arm's forward kinematics (the angles and 7 nudges of them, one batched
-FK launch of 8 x envs).
+TRAINING.md session 50): a path within 5 cm of it passes within 6.4 cm of the palm centre. The Jacobian
+is by finite differences through the arm's forward kinematics (the angles and 7 nudges of them, one batched FK launch
+of 8 x envs).
 """
 from __future__ import annotations
 
