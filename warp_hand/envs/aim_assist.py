@@ -8,7 +8,7 @@ arm angles that moves a palm point (AIM_POINT) `gain` of the way to the object's
 over the next `horizon` seconds of ballistic flight, the palm held still), or with a deadband `gain` of the part of
 the miss beyond it: without one, small misses, where the soft brain expects its hand-overs, are moved too, and at gain
 0.3 that holds fewer. With the 5 cm deadband the correction leaves every path within 5 cm of the point alone and
-brings the others to that ball's edge, so the point is its centre: session 49 took (+3, +3) cm, where the hand-overs
+moves the others towards that ball's edge, so the point is its centre: session 49 took (+3, +3) cm, where the hand-overs
 are held most; session 50's GPU sweep found (+1, +1) cm holds more (+0.95 points on 12 held-out seeds, each ahead;
 TRAINING.md session 50): a path within 5 cm of it passes within 6.4 cm of the palm centre. The Jacobian
 is by finite differences through the arm's forward kinematics (the angles and 7 nudges of them, one batched FK launch
