@@ -1,8 +1,9 @@
 """Session 50: the correction's new aim point on the CPU (run here: python summarize.py).
 
 assist_p11_sS.json is `tools/aim_assist.py --throws 512 --hand soft --device cpu --seed S --gain 0.5 --deadband 0.05
---point 0.01 0.01` (one core each, this project's CPU VM). The references are session 49's CPU figures
-(reports/gpu-2026-12-25-s49/assist_cpu/): its point (0.03, 0.03) at the same gain and deadband, and the brains alone.
+--point 0.01 0.01` (one core each, this project's CPU VM); assist_p11h0.9_sS.json the same with --horizon 0.9. The
+references are session 49's CPU figures (reports/gpu-2026-12-25-s49/assist_cpu/): its point (0.03, 0.03) at the same
+gain and deadband, and the brains alone.
 """
 import json
 import statistics
@@ -13,10 +14,14 @@ ALONE = {5: 371, 6: 354, 7: 364, 8: 359, 9: 376, 15: 352, 16: 366, 17: 363, 18: 
          21: 353, 22: 368, 23: 345, 24: 365, 25: 376, 26: 354}
 GROUPS = {"5-9": range(5, 10), "15-20": range(15, 21), "21-26": range(21, 27)}
 
-new = {}
-for s in S49:
-    d = json.load(open(f"assist_p11_s{s}.json"))
-    new[s] = round(d["held"] * d["envs"])
+
+
+def held(path):
+    d = json.load(open(path))
+    return round(d["held"] * d["envs"])
+
+
+new = {s: held(f"assist_p11_s{s}.json") for s in S49}
 print("held by seed group:", {k: sum(new[s] for s in v) for k, v in GROUPS.items()})
 for name, ref in (("session 49's point", S49), ("the brains alone", ALONE)):
     d = [new[s] - ref[s] for s in sorted(ref)]
@@ -24,3 +29,8 @@ for name, ref in (("session 49's point", S49), ("the brains alone", ALONE)):
     print(f"against {name}: {sum(d):+d} of {512 * len(d)} ({sum(d) / 512 / len(d) * 100:+.2f} points), ahead on "
           f"{sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, paired t {t:.1f}")
     print("    by seed", dict(zip(sorted(ref), d)))
+h9 = {s: held(f"assist_p11h0.9_s{s}.json") for s in S49}
+d = [h9[s] - new[s] for s in sorted(S49)]
+t = statistics.mean(d) / (statistics.stdev(d) / len(d) ** 0.5)
+print(f"horizon 0.9 s against 0.6 s (both at (+1, +1) cm): {sum(d):+d} of {512 * len(d)}, ahead on "
+      f"{sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, paired t {t:.1f}")
