@@ -1,7 +1,8 @@
 """Session 50: the correction's new aim point on the CPU (run here: python summarize.py).
 
 assist_p11_sS.json is `tools/aim_assist.py --throws 512 --hand soft --device cpu --seed S --gain 0.5 --deadband 0.05
---point 0.01 0.01` (one core each, this project's CPU VM); assist_p11h0.9_sS.json the same with --horizon 0.9. The
+--point 0.01 0.01` (one core each, this project's CPU VM); assist_p11h0.9_sS.json the same with --horizon 0.9,
+assist_p11db0.04_sS.json and assist_p11db0.06_sS.json with --deadband 0.04 and 0.06. The
 references are session 49's CPU figures (reports/gpu-2026-12-25-s49/assist_cpu/): its point (0.03, 0.03) at the same
 gain and deadband, and the brains alone.
 """
@@ -29,8 +30,10 @@ for name, ref in (("session 49's point", S49), ("the brains alone", ALONE)):
     print(f"against {name}: {sum(d):+d} of {512 * len(d)} ({sum(d) / 512 / len(d) * 100:+.2f} points), ahead on "
           f"{sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, paired t {t:.1f}")
     print("    by seed", dict(zip(sorted(ref), d)))
-h9 = {s: held(f"assist_p11h0.9_s{s}.json") for s in S49}
-d = [h9[s] - new[s] for s in sorted(S49)]
-t = statistics.mean(d) / (statistics.stdev(d) / len(d) ** 0.5)
-print(f"horizon 0.9 s against 0.6 s (both at (+1, +1) cm): {sum(d):+d} of {512 * len(d)}, ahead on "
-      f"{sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, paired t {t:.1f}")
+for tag, what in (("h0.9", "horizon 0.9 s against 0.6 s"), ("db0.04", "deadband 4 cm against 5 cm"),
+                  ("db0.06", "deadband 6 cm against 5 cm")):
+    other = {s: held(f"assist_p11{tag}_s{s}.json") for s in S49}
+    d = [other[s] - new[s] for s in sorted(S49)]
+    t = statistics.mean(d) / (statistics.stdev(d) / len(d) ** 0.5)
+    print(f"{what} (both at (+1, +1) cm): {sum(d):+d} of {512 * len(d)}, ahead on {sum(x > 0 for x in d)}, "
+          f"behind on {sum(x < 0 for x in d)}, paired t {t:.1f}")
