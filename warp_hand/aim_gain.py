@@ -9,3 +9,27 @@ deadbands of 3 and 7 cm held 3.7-4.0 and 2.1-2.3 points fewer than 5 cm, gains 0
 
 DEFAULT_AIM_GAIN = 0.5
 DEFAULT_AIM_DEADBAND = 0.05
+AIM_GAIN_RANGE = (0.0, 1.0)
+AIM_DEADBAND_RANGE = (0.0, 0.3)
+"""The allowed gains and deadbands [m] (TimingConfig's and PipelineArmConfig's LIMITS, the command lines' checks)."""
+
+
+def add_aim_arguments(p) -> None:
+    """--aim-gain and --aim-deadband on an argparse parser (`warp-hand catch`, `warp-hand handover`)."""
+    p.add_argument("--aim-gain", type=float, default=DEFAULT_AIM_GAIN, metavar="G",
+                   help="the scripted aim correction on top of the reactive brain (TimingConfig.aim_gain): the share "
+                        "of the palm's aim error it removes a tick until the object touches the palm (default "
+                        f"{DEFAULT_AIM_GAIN:g}; 0: off, the trained brains alone, as every figure before session 49; "
+                        "TRAINING.md sessions 49-50)")
+    p.add_argument("--aim-deadband", type=float, default=DEFAULT_AIM_DEADBAND, metavar="M",
+                   help=f"the correction acts on the aim error beyond this [m] only (default {DEFAULT_AIM_DEADBAND:g})")
+
+
+def aim_arguments_error(a) -> str | None:
+    """What is wrong with the parsed --aim-gain / --aim-deadband of `a`, or None."""
+    if not AIM_GAIN_RANGE[0] <= a.aim_gain <= AIM_GAIN_RANGE[1]:
+        return f"--aim-gain must be within {AIM_GAIN_RANGE[0]:g} to {AIM_GAIN_RANGE[1]:g}, not {a.aim_gain}"
+    if not AIM_DEADBAND_RANGE[0] <= a.aim_deadband <= AIM_DEADBAND_RANGE[1]:
+        return (f"--aim-deadband must be within {AIM_DEADBAND_RANGE[0]:g} to {AIM_DEADBAND_RANGE[1]:g} m, "
+                f"not {a.aim_deadband}")
+    return None

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
+from .aim_gain import add_aim_arguments, aim_arguments_error
 from .asset_files import HAND_KINDS
 from .evaluation import SHAPES
 from .output_dir import check_out_dir, staged_output
@@ -50,13 +50,7 @@ def add_parser(sub) -> None:
                         "(a search over the brains' motion, not their own catch rate; default 1)")
     c.add_argument("--try-std", type=float, nargs=2, default=(0.2, 0.2), metavar=("ARM", "FINGERS"),
                    help="the spread of those offsets on the reactive and the proactive actions (default 0.2 0.2)")
-    c.add_argument("--aim-gain", type=float, default=DEFAULT_AIM_GAIN, metavar="G",
-                   help="the scripted aim correction on top of the reactive brain: the share of the palm's aim error "
-                        f"it removes a tick until the object touches the palm (default {DEFAULT_AIM_GAIN:g}; 0: off, "
-                        "the trained brains alone; TRAINING.md session 49)")
-    c.add_argument("--aim-deadband", type=float, default=DEFAULT_AIM_DEADBAND, metavar="M",
-                   help="the correction acts on the aim error beyond this [m] only (default "
-                        f"{DEFAULT_AIM_DEADBAND:g})")
+    add_aim_arguments(c)
     c.add_argument("--no-progress", action="store_true")
 
 
@@ -69,10 +63,8 @@ def check_args(a) -> None:
         raise CatchError(f"--videos must be at least 0, not {a.videos}")
     if not 1 <= a.tries <= 64:
         raise CatchError(f"--tries must be within 1 to 64, not {a.tries}")
-    if not 0.0 <= a.aim_gain <= 1.0:
-        raise CatchError(f"--aim-gain must be within 0 to 1, not {a.aim_gain}")
-    if not 0.0 <= a.aim_deadband <= 0.3:
-        raise CatchError(f"--aim-deadband must be within 0 to 0.3 m, not {a.aim_deadband}")
+    if why := aim_arguments_error(a):
+        raise CatchError(why)
     if min(a.try_std) < 0 or max(a.try_std) > 1:
         raise CatchError(f"--try-std must be within 0 to 1, not {' '.join(map(str, a.try_std))}")
     why = check_out_dir(a.out)

@@ -38,7 +38,7 @@ import numpy as np
 import torch
 import warp as wp
 
-from .aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
+from .aim_gain import add_aim_arguments, aim_arguments_error
 from .asset_files import HAND_KINDS
 from .envs import handover_bank
 from .envs.reactive import path_offset
@@ -187,22 +187,15 @@ def main(argv=None) -> int:
                    help="the heuristic meta brain starts the proactive brain at this object-palm distance [m] "
                         "(default: the far end of the distances the proactive brain was trained from, 0.24 for "
                         "the shipped ones)")
-    p.add_argument("--aim-gain", type=float, default=DEFAULT_AIM_GAIN, metavar="G",
-                   help="the scripted aim correction on top of the reactive brain (TimingConfig.aim_gain; default "
-                        f"{DEFAULT_AIM_GAIN:g}, as `catch`; 0: off, the trained brains alone, as every figure before "
-                        "session 49; TRAINING.md session 49)")
-    p.add_argument("--aim-deadband", type=float, default=DEFAULT_AIM_DEADBAND, metavar="M",
-                   help=f"the correction acts on the aim error beyond this [m] only (default {DEFAULT_AIM_DEADBAND:g})")
+    add_aim_arguments(p)
     p.add_argument("--record", default=None, metavar="FILE.npz",
                    help="write the hand-overs (the throws whose proactive brain started) for "
                         "ProactiveConfig.handover_bank")
     a = p.parse_args(argv)
     if a.throws < 1:
         p.error(f"--throws must be at least 1, not {a.throws}")
-    if not 0.0 <= a.aim_gain <= 1.0:
-        p.error(f"--aim-gain must be within 0 to 1, not {a.aim_gain}")
-    if not 0.0 <= a.aim_deadband <= 0.3:
-        p.error(f"--aim-deadband must be within 0 to 0.3 m, not {a.aim_deadband}")
+    if why := aim_arguments_error(a):
+        p.error(why)
     if a.start_distance is not None and not 0.05 <= a.start_distance <= 2.0:
         p.error(f"--start-distance must be within 0.05 to 2 m, not {a.start_distance}")
     from .cli import _device_ok

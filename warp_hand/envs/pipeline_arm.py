@@ -39,6 +39,7 @@ from typing import ClassVar
 
 import torch
 
+from ..aim_gain import AIM_DEADBAND_RANGE, AIM_GAIN_RANGE
 from .common import BatchedVecEnv, step_extras
 from .reactive import ReactiveConfig, ReactiveEnv
 from .settings import HANDS, NON_NEGATIVE, POSITIVE, Limit
@@ -80,8 +81,8 @@ class PipelineArmConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
         "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
-        "aim_point": Limit(lo=-0.1, hi=0.1), "aim_gain": Limit(0.0, 1.0),
-        "aim_deadband": Limit(0.0, 0.3), "hold_s": POSITIVE,
+        "aim_point": Limit(lo=-0.1, hi=0.1), "aim_gain": Limit(*AIM_GAIN_RANGE),
+        "aim_deadband": Limit(*AIM_DEADBAND_RANGE), "hold_s": POSITIVE,
         "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 

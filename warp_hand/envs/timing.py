@@ -33,6 +33,7 @@ import warp as wp
 
 from warp_hand.kernels.proactive import proactive_rewards
 
+from ..aim_gain import AIM_DEADBAND_RANGE, AIM_GAIN_RANGE
 from ..model import HandBuilder
 from ..scenarios import PALM_CENTRE
 from ..sim import HandSim
@@ -111,7 +112,7 @@ class TimingConfig:
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
-        "aim_gain": Limit(0.0, 1.0), "aim_deadband": Limit(0.0, 0.3),
+        "aim_gain": Limit(*AIM_GAIN_RANGE), "aim_deadband": Limit(*AIM_DEADBAND_RANGE),
         "proactive_start": Limit(choices=("now", "distance")),
         "arm_in_proactive": Limit(choices=("brain", "still"))}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
