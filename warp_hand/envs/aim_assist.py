@@ -42,13 +42,14 @@ class AimAssist:
 
     def __init__(self, env: ReactiveEnv, gain: float, horizon: float = 0.6, point: tuple[float, float] = AIM_POINT,
                  damping: float = 0.02, eps: float = 1e-3, deadband: float = 0.0):
-        self.env, self.gain, self.horizon, self.damping, self.eps = env, gain, horizon, damping, eps
+        self.env, self.gain, self.horizon, self.eps = env, gain, horizon, eps
         self.deadband = deadband
         """[m]: only the part of the aim error beyond this is corrected (0: all of it)."""
         self.fk = ArmFK(env.arm, env.num_envs * 8, env.wp_device)
         self.local = env.palm_centre + torch.tensor([*point, 0.0], device=env.device)
         self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * eps]).to(env.device)  # (8, 7)
         self.ts = torch.linspace(0.0, horizon, 25, device=env.device)
+        self.damp = damping ** 2 * torch.eye(3, device=env.device)  # the damped least squares' damping^2 I
 
     def aim_points(self, q: torch.Tensor) -> torch.Tensor:
         """The aim point in the world at q and at q + eps along each angle: (env, 8, 3)."""
@@ -75,6 +76,6 @@ class AimAssist:
             size = err.norm(dim=1, keepdim=True)
             err = err * (1.0 - self.deadband / size.clamp(min=1e-9)).clamp(min=0.0)
         J = ((pts[:, 1:] - pts[:, :1]) / self.eps).transpose(1, 2)  # (env, 3, 7)
-        JJt = J @ J.transpose(1, 2) + self.damping ** 2 * torch.eye(3, device=J.device)
+        JJt = J @ J.transpose(1, 2) + self.damp
         dq = (J.transpose(1, 2) @ solve_spd(JJt, err[..., None]))[..., 0] * self.gain
         return dq / math.radians(self.env.cfg.action_deg) * (mask & ahead)[:, None]
