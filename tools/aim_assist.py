@@ -36,22 +36,12 @@ def main(argv=None) -> int:
     p.add_argument("--point", type=float, nargs=2, default=AIM_POINT, help="the aim point in the palm plane [m]")
     p.add_argument("--deadband", type=float, default=DEFAULT_AIM_DEADBAND,
                    help="only the aim error beyond this is corrected [m] (default `catch`'s)")
-    p.add_argument("--tilt-gain", type=float, default=0.0,
-                   help="session 51: the share of the palm's tilt from head-on (beyond --tilt-deadband) turned a tick")
-    p.add_argument("--tilt-deadband", type=float, default=40.0, help="tilts under this are left alone [deg]")
-    p.add_argument("--tilt-weight", type=float, default=0.1, help="a radian of tilt against a metre of aim [m]")
-    p.add_argument("--tilt-window", type=float, default=10.0, help="tilt only this close to the approach [s]")
-    p.add_argument("--tilt-max", type=float, default=180.0, help="at most this much tilt a tick [deg]")
-    p.add_argument("--max-step", type=float, default=0.0,
-                   help="scale the step down as a whole to at most this many action units a joint (0: off)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     reactive, proactive, meta = load_brains(a.policies, a.hand, "trained", "trained", a.seed, None)
     env = TimingEnv(a.throws, reactive, proactive, a.device, catching_config(meta, hand=a.hand, seed=a.seed))
     if a.gain > 0:
-        env._aim = AimAssist(env.reactive_env, a.gain, a.horizon, tuple(a.point), deadband=a.deadband,
-                             tilt_gain=a.tilt_gain, tilt_deadband_deg=a.tilt_deadband, tilt_weight=a.tilt_weight,
-                             tilt_window=a.tilt_window, tilt_max_deg=a.tilt_max, max_step=a.max_step)
+        env._aim = AimAssist(env.reactive_env, a.gain, a.horizon, tuple(a.point), deadband=a.deadband)
     ticks = torch.zeros((), device=env.device)
     if env._aim is not None:  # count the ticks it acts on
         inner = env._aim.correction
@@ -64,8 +54,6 @@ def main(argv=None) -> int:
         env._aim.correction = counted
     m = measure(env, meta)
     out = summarize(m) | {"gain": a.gain, "horizon": a.horizon, "point": list(a.point), "deadband": a.deadband,
-                          "tilt_gain": a.tilt_gain, "tilt_deadband": a.tilt_deadband, "tilt_weight": a.tilt_weight,
-                          "tilt_window": a.tilt_window, "tilt_max": a.tilt_max, "max_step": a.max_step,
                           "seed": a.seed, "assisted_ticks_per_throw": float(ticks) / a.throws}
     print(json.dumps(out))
     if a.json:
