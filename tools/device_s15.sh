@@ -64,7 +64,8 @@
 #            /tmp/banks back into its checkout first, so a config naming them (e.g. session 46's
 #            train/configs/proactive_bank_path_s46.json, or one in reports/ for new seeds) trains there too; it
 #            also writes /tmp/banks/round_config.json, $CFG (session 46's recipe) on the banks just recorded
-#            ($BANK_KEEP's first: other bank files to keep in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"
+#            ($BANK_KEEP's first: other bank files to keep in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT";
+#            (session 51) up to 5 banks also come back as files of their own beside all.tgz (BANK_FETCH=0: not)
 #   timing   session 45: the timing brain retrained with the shipped reactive and soft brains (session 48: or
 #            $TIMING_REACTIVE.pt/.json and $TIMING_SOFT.pt/.json, e.g. /tmp/runs/arm/policy, /tmp/runs/r3/policy) at
 #            $TIMING_ENVS envs (default 4096) for $MINUTES minutes, in the background: a train stage after it in the
@@ -195,7 +196,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     done; pack ;;
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
-    # may have, and nothing came back; fetch them with a short call, `cp /tmp/banks/*.npz $OUT/`, at most 8 files)
+    # may have, and nothing came back; session 51: they come back as separate files, below)
     mkdir -p "$OUT/banks" /tmp/banks
     recorded=()
     for s in ${BANK_SEEDS:-26}; do
@@ -205,6 +206,11 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
       echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"  # the count: stderr
       cp "$f" /tmp/banks/
     done
+    # session 51: the banks also come back as files of their own beside all.tgz (each about 2.6 MB at 2,048 throws; at
+    # most 8 files come back, so up to 5 banks; BANK_FETCH=0 leaves them on the machine): a brain trained on them can
+    # only be shipped with them committed, and session 51's stayed behind
+    if [ "${BANK_FETCH:-1}" != 0 ] && [ ${#recorded[@]} -le 5 ]; then cp "${recorded[@]}" "$FINAL/"
+    elif [ "${BANK_FETCH:-1}" != 0 ]; then echo "bank: ${#recorded[@]} banks, more than 5: not fetched"; fi
     # the next round's config: $CFG (the shipped brain's recipe, proactive_bank_path_s46.json) with its banks replaced
     # by those just recorded, after $BANK_KEEP's (e.g. BANK_KEEP="assets/handover/pipeline_s45_s30.npz ..." keeps
     # older ones in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"; a copy comes back in $OUT/banks
