@@ -85,7 +85,8 @@
 # Everything comes back in $OUT/all.tgz, rewritten after every stage (a call cut off still returns its results).
 set -uo pipefail
 FINAL=${OUT:-/tmp/out}
-export OUT=/tmp/res; mkdir -p $OUT
+export OUT=${RES_DIR:-/tmp/res}; mkdir -p $OUT  # RES_DIR, BANKS_DIR: other folders (tests)
+BANKS=${BANKS_DIR:-/tmp/banks}
 pack() { tar czf "$FINAL/all.part" -C "$OUT" . && mv "$FINAL/all.part" "$FINAL/all.tgz"; }
 source tools/device_env.sh
 restore_banks  # session 46: an earlier call's banks (/tmp/banks) back into this checkout (tools/device_env.sh)
@@ -197,14 +198,14 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
   bank)  # session 45: banks of the shipped brains' hand-overs (the trained timing brain starts the soft one)
     # (session 46: the banks stay in /tmp/banks, not in $OUT: four of them put all.tgz over the 16 MiB a returned file
     # may have, and nothing came back; session 51: they come back as separate files, below)
-    mkdir -p "$OUT/banks" /tmp/banks
+    mkdir -p "$OUT/banks" "$BANKS"
     recorded=()
     for s in ${BANK_SEEDS:-26}; do
       f=assets/handover/pipeline_s45_s$s.npz; recorded+=("$f")
       timeout 120 python -m warp_hand.handover --throws "${BANK_THROWS:-2048}" --hand soft --device cuda --meta trained \
         --seed $s --record "$f" > "$OUT/banks/bank_s$s.json" 2> "$OUT/banks/bank_s$s.err"
       echo "bank $s: $(tail -n 1 "$OUT/banks/bank_s$s.err") $(head -c 120 "$OUT/banks/bank_s$s.json")"  # the count: stderr
-      cp "$f" /tmp/banks/
+      cp "$f" "$BANKS/"
     done
     # session 51: the banks also come back as files of their own beside all.tgz (each about 2.6 MB at 2,048 throws; at
     # most 8 files come back, so up to 5 banks; BANK_FETCH=0 leaves them on the machine): a brain trained on them can
@@ -214,13 +215,13 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     # the next round's config: $CFG (the shipped brain's recipe, proactive_bank_path_s46.json) with its banks replaced
     # by those just recorded, after $BANK_KEEP's (e.g. BANK_KEEP="assets/handover/pipeline_s45_s30.npz ..." keeps
     # older ones in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"; a copy comes back in $OUT/banks
-    python - "$CFG" ${BANK_KEEP:-} "${recorded[@]}" <<'PY' > /tmp/banks/round_config.json
+    python - "$CFG" ${BANK_KEEP:-} "${recorded[@]}" <<'PY' > "$BANKS/round_config.json"
 import json, sys
 cfg = json.load(open(sys.argv[1]))
 cfg["env"]["handover_bank"] = ":".join(sys.argv[2:])
 print(json.dumps(cfg, indent=2))
 PY
-    cp /tmp/banks/round_config.json "$OUT/banks/"; echo "round config: $(tr -d '\n' < /tmp/banks/round_config.json)" ;;
+    cp "$BANKS/round_config.json" "$OUT/banks/"; echo "round config: $(tr -d '\n' < "$BANKS/round_config.json")" ;;
   timing)  # session 45: in the background; a later train or seeds stage, or the end of the script waits for it
     tr=${TIMING_REACTIVE:-assets/policies/reactive} ts=${TIMING_SOFT:-assets/policies/proactive_soft}  # session 48
     pol_dir /tmp/pol_timing reactive="$tr" proactive_soft="$ts"
