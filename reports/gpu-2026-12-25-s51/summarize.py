@@ -14,8 +14,8 @@ def held(path: Path) -> int:
     return round(r["held"] * r["envs"])
 
 
-def compare(name: str, seeds, new: str, old: str) -> None:
-    d = [(s, held(HERE / new.format(s=s)), held(S50 / old.format(s=s))) for s in seeds]
+def compare(name: str, seeds, new: str, old: str, base: Path = S50) -> list[int]:
+    d = [(s, held(HERE / new.format(s=s)), held(base / old.format(s=s))) for s in seeds]
     diffs = [a - b for _, a, b in d]
     n, mean = len(diffs), sum(diffs) / len(diffs)
     sd = (sum((x - mean) ** 2 for x in diffs) / (n - 1)) ** 0.5
@@ -23,9 +23,15 @@ def compare(name: str, seeds, new: str, old: str) -> None:
           f"ahead on {sum(x > 0 for x in diffs)}, behind on {sum(x < 0 for x in diffs)} of {n}; "
           f"paired t {mean / (sd / n ** 0.5):.2f}")
     print("   ", " ".join(f"{s}:{a}/{b}" for s, a, b in d))
+    return diffs
 
 
 compare("GPU seeds 15-17", range(15, 18), "seeds/seeds_b60_s{s}.json", "assist/assist_p11_s{s}.json")
 compare("GPU held-out seeds 22-33", range(22, 34), "seeds/seeds_b60_s{s}.json", "assist/assist_p11_s{s}.json")
-compare("CPU 17 seeds", [*range(5, 10), *range(15, 27)], "cpu_b60/cpu_b60_s{s}.json",
-        "assist_cpu/assist_p11_s{s}.json")
+cpu = compare("CPU 17 seeds", [*range(5, 10), *range(15, 27)], "cpu_b60/cpu_b60_s{s}.json",
+              "assist_cpu/assist_p11_s{s}.json")
+cpu += compare("CPU seeds 27-32 (both brains run in session 51)", range(27, 33), "cpu_b60/cpu_b60_s{s}.json",
+               "cpu_shipped/cpu_shipped_s{s}.json", base=HERE)
+m = sum(cpu) / len(cpu)
+sd = (sum((x - m) ** 2 for x in cpu) / (len(cpu) - 1)) ** 0.5
+print(f"CPU, all {len(cpu)} seeds: {sum(cpu):+d} of {512 * len(cpu)}; paired t {m / (sd / len(cpu) ** 0.5):.2f}")
