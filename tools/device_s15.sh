@@ -210,8 +210,10 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     # session 51: the banks also come back as files of their own beside all.tgz (each about 2.6 MB at 2,048 throws; at
     # most 8 files come back, so up to 5 banks; BANK_FETCH=0 leaves them on the machine): a brain trained on them can
     # only be shipped with them committed, and session 51's stayed behind
-    if [ "${BANK_FETCH:-1}" != 0 ] && [ ${#recorded[@]} -le 5 ]; then cp "${recorded[@]}" "$FINAL/"
-    elif [ "${BANK_FETCH:-1}" != 0 ]; then echo "bank: ${#recorded[@]} banks, more than 5: not fetched"; fi
+    if [ "${BANK_FETCH:-1}" != 0 ]; then
+      if [ ${#recorded[@]} -le 5 ]; then cp "${recorded[@]}" "$FINAL/"
+      else echo "bank: ${#recorded[@]} banks, more than 5: not fetched"; fi
+    fi
     # the next round's config: $CFG (the shipped brain's recipe, proactive_bank_path_s46.json) with its banks replaced
     # by those just recorded, after $BANK_KEEP's (e.g. BANK_KEEP="assets/handover/pipeline_s45_s30.npz ..." keeps
     # older ones in), for ARMS="NAME:/tmp/banks/round_config.json:$INIT"; a copy comes back in $OUT/banks
