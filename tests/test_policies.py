@@ -33,7 +33,7 @@ def test_shipped_policy_runs_in_its_environment(name):
         assert res["success"] > 0.8, res
     if name == "proactive_skeleton":  # TRAINING.md: 62.7% held on 1024 throws; the random brain holds 0%
         assert res["success"] > 0.35, res
-    if name == "proactive_soft":  # TRAINING.md: 65.4% of 1,024 of its training hand-overs (its env here; before 56.3%)
+    if name == "proactive_soft":  # TRAINING.md: 76.4% of 1,024 of its training hand-overs (its env here; before 65.4%)
         assert res["success"] > 0.3, res
 
 
