@@ -38,6 +38,28 @@ def test_throws_are_catchable_lobs_from_2_to_3_m():
     assert (env.target[:, 0] > env.head[0]).any() and (env.target[:, 1] < env.shoulder[1]).any()  # both occur
 
 
+def test_edge_share_aims_that_share_of_the_throws_at_the_workspace_edges():
+    """Session 52: edge_share of the targets lie across the body or high (at_workspace_edge), the rest as before and
+    still in reach and catchable; at 0 the draws are the default's, throw for throw."""
+    from warp_hand.envs.reactive import at_workspace_edge
+
+    n = 512
+    base = ReactiveEnv(n, cfg=ReactiveConfig(seed=3))
+    same = ReactiveEnv(n, cfg=ReactiveConfig(seed=3, edge_share=0.0))
+    assert torch.equal(base.target, same.target) and torch.equal(base.obj_vel, same.obj_vel)
+    share = {}
+    for edge in (0.0, 0.5, 1.0):
+        env = ReactiveEnv(n, cfg=ReactiveConfig(seed=3, edge_share=edge))
+        rel = env.target - env.shoulder
+        share[edge] = at_workspace_edge(rel).float().mean().item()
+        r = rel.norm(dim=1)
+        assert (r <= env.cfg.max_target_reach + 1e-5).all() and (r >= env.cfg.min_reach - 1e-5).all()
+        assert not ((env.target[:, 0] > env.head[0]) & (env.target[:, 1] < env.shoulder[1])).any()
+    assert share[1.0] == 1.0
+    assert 0.1 < share[0.0] < 0.45  # the edges by themselves, at the default spread
+    assert abs(share[0.5] - (0.5 + 0.5 * share[0.0])) < 0.08  # half aimed there, the other half as drawn
+
+
 def test_actions_move_at_most_3_degrees_within_the_limits():
     env = ReactiveEnv(4)
     q0 = env.q.clone()

@@ -64,6 +64,17 @@ def test_throw_min_reach_moves_the_arena_throws_out():
         PipelineArmEnv(2, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", throw_min_reach=0.7))
 
 
+def test_throw_edge_share_reaches_the_arena_throws():
+    """Session 52: PipelineArmConfig.throw_edge_share aims that share of the pipeline's throws at the workspace's edges
+    (across the body or high, ReactiveConfig.edge_share)."""
+    from warp_hand.envs.reactive import at_workspace_edge
+
+    _, proactive, meta = load_brains(None, "skeleton", "trained", "trained")
+    env = PipelineArmEnv(64, proactive, meta, "cpu", PipelineArmConfig(hand="skeleton", seed=3, throw_edge_share=1.0))
+    re = env.pipeline.reactive_env
+    assert at_workspace_edge(re.target - re.shoulder).all()
+
+
 def test_the_aim_term_pays_for_the_palm_near_the_remaining_path():
     """Session 49: aim_weight adds w exp(-(d / aim_scale)^2) a tick once the arm brain has started, d the distance of
     aim_point (palm frame) to the object's remaining path (ReactiveEnv.path_distance, checked against the analytic

@@ -78,12 +78,15 @@ class PipelineArmConfig:
     throw_min_reach: float = ReactiveConfig.min_reach
     """The nearest throw target to the shoulder [m] (TimingConfig.throw_min_reach; session 48: 0.55 trains the arm on
     the far targets, where it misses most; session 49: level, TRAINING.md)."""
+    throw_edge_share: float = 0.0
+    """The share of throws aimed at the workspace's edges, across the body or high (TimingConfig.throw_edge_share;
+    session 52: the pipeline held 45-52% of those, 86% in the middle)."""
     LIMITS: ClassVar[dict[str, Limit]] = {
         "hand": HANDS, "catch_bonus": NON_NEGATIVE, "palm_hit_reward": NON_NEGATIVE,
         "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
         "aim_point": Limit(lo=-0.1, hi=0.1), "aim_gain": Limit(*AIM_GAIN_RANGE),
         "aim_deadband": Limit(*AIM_DEADBAND_RANGE), "hold_s": POSITIVE,
-        "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE}
+        "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE, "throw_edge_share": Limit(0.0, 1.0)}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 
@@ -103,7 +106,8 @@ class PipelineArmEnv(BatchedVecEnv):
         # the pipeline as `catch` runs it (a start outside the window does not end the throw), with the step
         # rewards computed: its r_reactive is this env's step term
         timing = catching_config(meta, hand=c.hand, shapes=c.shapes, seed=c.seed, hold_s=c.hold_s, rewards=True,
-                                 throw_min_reach=c.throw_min_reach, aim_gain=c.aim_gain, aim_deadband=c.aim_deadband)
+                                 throw_min_reach=c.throw_min_reach, throw_edge_share=c.throw_edge_share,
+                                 aim_gain=c.aim_gain, aim_deadband=c.aim_deadband)
         self.pipeline = p = TimingEnv(n, self._arm, proactive, device, timing)
         if c.aim_weight > 0:
             p.aim_point = torch.tensor([*c.aim_point, 0.0], device=p.device)

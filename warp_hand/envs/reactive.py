@@ -46,6 +46,13 @@ from .settings import NON_NEGATIVE, POSITIVE, RANGE, Limit
 
 TERMS = ("disp", "route", "forward", "palm_hit", "pos", "handover")
 ROUTE_POINTS = 5
+EDGE_ACROSS, EDGE_HIGH = 0.2, 0.4
+"""[m] from the shoulder: ReactiveConfig.edge_share's edges of the workspace (+x the character's left, +y up)."""
+
+
+def at_workspace_edge(from_shoulder: torch.Tensor) -> torch.Tensor:
+    """(k, 3) targets from the shoulder -> (k,): whether each lies across the body or high (edge_share's edges)."""
+    return (from_shoulder[:, 0] >= EDGE_ACROSS) | (from_shoulder[:, 1] >= EDGE_HIGH)
 
 
 def path_offset(local: torch.Tensor, vlocal: torch.Tensor) -> torch.Tensor:
@@ -73,6 +80,11 @@ class ReactiveConfig:
     reach: float = 0.75
     """Arm reach from the shoulder [m] (35 + 25 cm arm, palm centre 6 cm into the 20 cm hand, minus margin)."""
     min_reach: float = 0.3
+    edge_share: float = 0.0
+    """Ours (session 52; 0: off): the share of throws whose target is drawn from the edges of the workspace only:
+    across the body (EDGE_ACROSS or more towards the character's left of the shoulder) or high (EDGE_HIGH or more
+    above it). There the whole pipeline held 45-52% of its throws, against 86% in the middle (TRAINING.md session
+    52, CPU seeds 5-6); an arena can train the arm on more of them. At 0 the draws are those of before."""
     route_max: float = 0.60
     """r_route's range [m] (thesis: 0.30). Measured, same seed, 1024 envs, 400 iterations (9.8M steps) on the
     CPU: 0.30 reaches 48.5% deterministic palm hits on 4096 new throws, 0.60 reaches 93.8%. Beyond its
@@ -141,7 +153,8 @@ class ReactiveConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
-        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "hit_centre_bonus": NON_NEGATIVE, "route_max": POSITIVE,
+        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "edge_share": Limit(0.0, 1.0), "hit_centre_bonus": NON_NEGATIVE,
+        "route_max": POSITIVE,
         "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
         "hit_aim_bonus": NON_NEGATIVE, "hit_tips_bonus": NON_NEGATIVE, "handover_model_bonus": NON_NEGATIVE,
         "handover_distance": POSITIVE,
@@ -380,9 +393,11 @@ class ReactiveEnv(BatchedVecEnv):
         self._steps_t[mask] = 0
         self._handed_over[mask] = False
         self.shape[mask] = self._allowed[(u(n) * len(self._allowed)).long().clamp(max=len(self._allowed) - 1)]
-        # a catchable target in reach, not at the character's bottom left (+x is its left)
+        # a catchable target in reach, not at the character's bottom left (+x is its left); edge_share of them at the
+        # workspace's edges (drawn only where it is on, so that the draws at 0 stay those of before)
         target = torch.zeros(n, 3, device=dev)
         todo = torch.ones(n, dtype=torch.bool, device=dev)
+        edge = u(n) < c.edge_share if c.edge_share > 0 else None
         while todo.any():
             k = int(todo.sum())
             d = torch.nn.functional.normalize(torch.randn(k, 3, generator=g, device=dev), dim=1)
@@ -392,6 +407,8 @@ class ReactiveEnv(BatchedVecEnv):
             cand = self.shoulder + d * r[:, None]
             bottom_left = (cand[:, 0] > self.head[0]) & (cand[:, 1] < self.shoulder[1])
             ok = ~bottom_left
+            if edge is not None:
+                ok &= ~edge[todo] | at_workspace_edge(cand - self.shoulder)
             idx = todo.nonzero()[:, 0][ok]
             target[idx] = cand[ok]
             todo[idx] = False

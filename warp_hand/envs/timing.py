@@ -99,6 +99,9 @@ class TimingConfig:
     """The nearest throw target to the shoulder [m] (ReactiveConfig.min_reach; targets are drawn uniformly from there
     to 0.9 of the reach, 0.675 m). Session 48: the shipped arm misses most at 0.55 m and beyond, so an arena run may
     train on the far targets alone (e.g. 0.55); `warp-hand catch` and the evaluations keep 0.3."""
+    throw_edge_share: float = 0.0
+    """The share of throws aimed at the workspace's edges (ReactiveConfig.edge_share; session 52: the pipeline loses
+    most there); `warp-hand catch` and the evaluations keep 0."""
     aim_gain: float = 0.0
     """Session 49: the share of the aim error the scripted correction (envs.aim_assist) removes a tick on top of the
     reactive brain's actions, until the first palm hit; 0: off (the brains were all trained so)."""
@@ -112,6 +115,7 @@ class TimingConfig:
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
+        "throw_edge_share": Limit(0.0, 1.0),
         "aim_gain": Limit(*AIM_GAIN_RANGE), "aim_deadband": Limit(*AIM_DEADBAND_RANGE),
         "proactive_start": Limit(choices=("now", "distance")),
         "arm_in_proactive": Limit(choices=("brain", "still"))}
@@ -129,7 +133,8 @@ class TimingEnv(BatchedVecEnv):
             raise ValueError(f"proactive_start must be 'now' or 'distance', not {c.proactive_start!r}")
         self.num_envs = n = num_envs
         self.num_actions = 2
-        throws = ReactiveConfig(shapes=c.shapes, seed=c.seed, min_reach=c.throw_min_reach)
+        throws = ReactiveConfig(shapes=c.shapes, seed=c.seed, min_reach=c.throw_min_reach,
+                                edge_share=c.throw_edge_share)
         if not 0.0 <= c.throw_min_reach < throws.max_target_reach:
             raise ValueError(f"throw_min_reach must be at least 0 and below {throws.max_target_reach:.3f} m (0.9 of "
                              f"the arm's reach), not {c.throw_min_reach}")
