@@ -30,7 +30,6 @@ def bins(held: np.ndarray, value: np.ndarray, edges: list[float]) -> list[dict]:
 def main(argv=None) -> int:
     from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
     from warp_hand.catching import catching_config
-    from warp_hand.envs.aim_assist import AIM_POINT, AimAssist
     from warp_hand.envs.timing import TimingEnv
     from warp_hand.handover import measure
     from warp_hand.policies import load_brains
@@ -41,8 +40,10 @@ def main(argv=None) -> int:
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
-    env = TimingEnv(a.throws, reactive, proactive, "cpu", catching_config(meta, hand="soft", seed=a.seed))
-    env._aim = AimAssist(env.reactive_env, DEFAULT_AIM_GAIN, 0.6, tuple(AIM_POINT), deadband=DEFAULT_AIM_DEADBAND)
+    # with the correction, as `warp-hand handover` runs it
+    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=DEFAULT_AIM_GAIN,
+                             aim_deadband=DEFAULT_AIM_DEADBAND)
+    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
     re = env.reactive_env
     target = (re.target - re.shoulder).cpu().numpy()  # each throw's point in reach, from the shoulder
     reach_frac = np.linalg.norm(target, axis=1) / re.cfg.reach

@@ -42,7 +42,7 @@ import torch
 from ..aim_gain import AIM_DEADBAND_RANGE, AIM_GAIN_RANGE
 from .common import BatchedVecEnv, step_extras
 from .reactive import ReactiveConfig, ReactiveEnv
-from .settings import HANDS, NON_NEGATIVE, POSITIVE, Limit
+from .settings import HANDS, NON_NEGATIVE, POSITIVE, SHARE, Limit
 from .timing import TimingEnv
 
 TERMS = ("step", "hit", "aim", "repos", "catch")
@@ -86,7 +86,7 @@ class PipelineArmConfig:
         "hit_forward_bonus": NON_NEGATIVE, "aim_weight": NON_NEGATIVE, "aim_scale": POSITIVE,
         "aim_point": Limit(lo=-0.1, hi=0.1), "aim_gain": Limit(*AIM_GAIN_RANGE),
         "aim_deadband": Limit(*AIM_DEADBAND_RANGE), "hold_s": POSITIVE,
-        "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE, "throw_edge_share": Limit(0.0, 1.0)}
+        "seed": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE, "throw_edge_share": SHARE}
     """Allowed values of the settings a config file may give (warp_hand.envs.settings)."""
 
 

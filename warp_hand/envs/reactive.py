@@ -42,7 +42,7 @@ from ..arm import ArmFK, ArmSpec
 from ..objects import ObjectTable
 from ..scenarios import PALM_CENTRE
 from .common import BatchedVecEnv
-from .settings import NON_NEGATIVE, POSITIVE, RANGE, Limit
+from .settings import NON_NEGATIVE, POSITIVE, RANGE, SHARE, Limit
 
 TERMS = ("disp", "route", "forward", "palm_hit", "pos", "handover")
 ROUTE_POINTS = 5
@@ -153,7 +153,7 @@ class ReactiveConfig:
     LIMITS: ClassVar[dict[str, Limit]] = {
         "step_hz": Limit(0.0, 1000.0, lo_open=True), "action_deg": POSITIVE, "throw_distance": RANGE,
         "horizontal_speed": POSITIVE, "throw_height": Limit(0.0, ordered=True), "azimuth_deg": Limit(0.0, 180.0),
-        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "edge_share": Limit(0.0, 1.0), "hit_centre_bonus": NON_NEGATIVE,
+        "reach": POSITIVE, "min_reach": NON_NEGATIVE, "edge_share": SHARE, "hit_centre_bonus": NON_NEGATIVE,
         "route_max": POSITIVE,
         "hit_slow_bonus": NON_NEGATIVE, "hit_slow_speed": POSITIVE, "hit_fingers_down_bonus": NON_NEGATIVE,
         "hit_aim_bonus": NON_NEGATIVE, "hit_tips_bonus": NON_NEGATIVE, "handover_model_bonus": NON_NEGATIVE,

@@ -45,6 +45,7 @@ POSITIVE = Limit(lo=0.0, lo_open=True)
 NON_NEGATIVE = Limit(lo=0.0)
 RANGE = Limit(lo=0.0, lo_open=True, ordered=True)  # a (low, high) pair of positive values
 HANDS = Limit(choices=HAND_KINDS)
+SHARE = Limit(0.0, 1.0)  # a share of the envs or throws
 
 
 def _default(f: dataclasses.Field):

@@ -42,7 +42,7 @@ from .common import BatchedVecEnv
 from .proactive import ActionTable, ProactiveConfig, ProactiveEnv
 from .proactive import observe as observe_proactive
 from .reactive import ReactiveConfig, ReactiveEnv
-from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, Limit
+from .settings import HANDS, NON_NEGATIVE, POSITIVE, RANGE, SHARE, Limit
 
 TERMS = ("reactive", "proactive", "repos", "protime", "prosteady")
 Policy = Callable[[torch.Tensor], torch.Tensor]
@@ -115,7 +115,7 @@ class TimingConfig:
         "hand": HANDS, "substeps_per_tick": Limit(1.0), "proactive_period_s": NON_NEGATIVE, "start_window": RANGE,
         "hold_s": POSITIVE, "max_s": POSITIVE, "seed": NON_NEGATIVE, "start_range": NON_NEGATIVE,
         "late_start_penalty": NON_NEGATIVE, "window_penalty": NON_NEGATIVE, "throw_min_reach": NON_NEGATIVE,
-        "throw_edge_share": Limit(0.0, 1.0),
+        "throw_edge_share": SHARE,
         "aim_gain": Limit(*AIM_GAIN_RANGE), "aim_deadband": Limit(*AIM_DEADBAND_RANGE),
         "proactive_start": Limit(choices=("now", "distance")),
         "arm_in_proactive": Limit(choices=("brain", "still"))}
