@@ -60,6 +60,20 @@ def test_edge_share_aims_that_share_of_the_throws_at_the_workspace_edges():
     assert abs(share[0.5] - (0.5 + 0.5 * share[0.0])) < 0.08  # half aimed there, the other half as drawn
 
 
+def test_edge_targets_are_drawn_in_few_rounds(monkeypatch):
+    """Session 53: a reset with edge_share on draws EDGE_DRAWS candidates a target at once; one candidate a round took
+    7-31 rounds (each a host sync on the GPU) for 4-256 targets and halved the arena's iteration rate."""
+    from warp_hand.envs import reactive
+
+    env = ReactiveEnv(256, cfg=ReactiveConfig(seed=3, edge_share=1.0))
+    rounds = []
+    check = reactive.at_workspace_edge
+    monkeypatch.setattr(reactive, "at_workspace_edge", lambda x: rounds.append(len(x)) or check(x))
+    env._reset(torch.ones(256, dtype=torch.bool))
+    assert len(rounds) <= 2 and rounds[0] == 256 * reactive.EDGE_DRAWS
+    assert check(env.target - env.shoulder).all()
+
+
 def test_actions_move_at_most_3_degrees_within_the_limits():
     env = ReactiveEnv(4)
     q0 = env.q.clone()

@@ -48,6 +48,8 @@ TERMS = ("disp", "route", "forward", "palm_hit", "pos", "handover")
 ROUTE_POINTS = 5
 EDGE_ACROSS, EDGE_HIGH = 0.2, 0.4
 """[m] from the shoulder: ReactiveConfig.edge_share's edges of the workspace (+x the character's left, +y up)."""
+EDGE_DRAWS = 64
+"""Candidate targets drawn at once for each target while edge_share is on (about 18% of the draws lie at the edges)."""
 
 
 def at_workspace_edge(from_shoulder: torch.Tensor) -> torch.Tensor:
@@ -398,19 +400,25 @@ class ReactiveEnv(BatchedVecEnv):
         target = torch.zeros(n, 3, device=dev)
         todo = torch.ones(n, dtype=torch.bool, device=dev)
         edge = u(n) < c.edge_share if c.edge_share > 0 else None
+        # session 53: with edges on, EDGE_DRAWS candidates a target a round and the first that fits taken (one draw a
+        # round took 7-31 rounds a reset, each a host sync, and halved the arena's GPU rate); off, one, as before
+        m = 1 if edge is None else EDGE_DRAWS
         while todo.any():
             k = int(todo.sum())
-            d = torch.nn.functional.normalize(torch.randn(k, 3, generator=g, device=dev), dim=1)
+            d = torch.nn.functional.normalize(torch.randn(k * m, 3, generator=g, device=dev), dim=1)
             d[:, 2] = d[:, 2].abs() + 0.3  # in front
             d = torch.nn.functional.normalize(d, dim=1)
-            r = c.min_reach + (c.max_target_reach - c.min_reach) * u(k)
+            r = c.min_reach + (c.max_target_reach - c.min_reach) * u(k * m)
             cand = self.shoulder + d * r[:, None]
             bottom_left = (cand[:, 0] > self.head[0]) & (cand[:, 1] < self.shoulder[1])
             ok = ~bottom_left
             if edge is not None:
-                ok &= ~edge[todo] | at_workspace_edge(cand - self.shoulder)
-            idx = todo.nonzero()[:, 0][ok]
-            target[idx] = cand[ok]
+                ok &= ~edge[todo].repeat_interleave(m) | at_workspace_edge(cand - self.shoulder)
+            ok, cand = ok.view(k, m), cand.view(k, m, 3)
+            first = ok.int().argmax(dim=1)  # the first candidate that fits (argmax gives the first of equal values)
+            fits = ok.any(dim=1)
+            idx = todo.nonzero()[:, 0][fits]
+            target[idx] = cand[fits, first[fits]]
             todo[idx] = False
         az = (2 * u(n) - 1) * math.radians(c.azimuth_deg)
         dist = c.throw_distance[0] + (c.throw_distance[1] - c.throw_distance[0]) * u(n)
