@@ -1,0 +1,105 @@
+"""Session 53: the reach oracle's solve as the arm's controller. The whole pipeline (the shipped timing and soft
+brains; CPU), where the arm, from the timing brain's start until the first palm hit, tracks each tick a pose that
+PalmIK (reach_oracle.py) finds from the last one (on the first tick the oracle's whole solve from its starts): the
+aim point (AIM_POINT) on the object's remaining path, and with --orient the palm against its velocity there; the
+step is the pose's difference in action units, clamped to 1 a joint as the brain's (action_deg a tick). After the
+hit (--until handover: once the proactive brain starts) the reactive brain runs as before (--after still: the arm
+stands still); the scripted aim correction is off (the IK takes its place). Prints and writes the held share with
+measure's hand-over figures.
+
+    python reports/gpu-2026-12-25-s53/ik_arm.py --seed 5 --throws 512 [--orient] [--iters 4] --json OUT.json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+import torch
+from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, solve
+
+
+class IKArm:
+    """Stands in for the reactive brain in a TimingEnv (obs -> (env, 7) actions): the IK's step until the first palm
+    hit, the brain's after."""
+
+    def __init__(self, env, brain, point, orient: bool, iters: int, lead: float, horizon: float = 1.5,
+                 polish: int = 2, until: str = "hit", after: str = "brain", fingers_up: bool = False):
+        self.env, self.brain, self.iters, self.polish, self.point = env, brain, iters, polish, point
+        self.until, self.after = until, after
+        self.ik = PalmIK(env.reactive_env, env.num_envs, point, orient=orient, fingers_up=fingers_up)
+        self.ts = torch.linspace(0.0, horizon, int(round(horizon / 0.02)) + 1)
+        self.late = self.ts >= lead  # meet the object no sooner than `lead` s from now
+        self.q_goal = None
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        re = self.env.reactive_env
+        act = self.brain(obs)
+        if self.q_goal is None:  # the first tick: the oracle's whole solve from its starts
+            n = re.num_envs
+            g = torch.Generator().manual_seed(0)
+            rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
+            starts = torch.cat([re.q[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
+            self.q_goal = solve(re, re.obj_pos, re.obj_vel, starts, self.point, self.ik.fingers_up)["q"]
+        path, vel = ballistic(re, re.obj_pos, re.obj_vel, self.ts)
+        self.q_goal = self.ik.steps(self.q_goal, path, vel, self.ts, self.late, self.iters, self.polish)
+        step = ((self.q_goal - re.q) / math.radians(re.cfg.action_deg)).clamp(-1.0, 1.0)
+        done = self.env.palm_hit if self.until == "hit" else self.env.pro_on
+        return torch.where(done[:, None], act if self.after == "brain" else torch.zeros_like(act), step)
+
+
+def quartiles(x: np.ndarray) -> list[float]:
+    x = x[~np.isnan(x)]
+    return np.percentile(x, [25, 50, 75]).round(3).tolist() if len(x) else []
+
+
+def main(argv=None) -> int:
+    from warp_hand.catching import catching_config
+    from warp_hand.envs.aim_assist import AIM_POINT
+    from warp_hand.envs.timing import TimingEnv
+    from warp_hand.handover import measure
+    from warp_hand.policies import load_brains
+
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--throws", type=int, default=512)
+    p.add_argument("--seed", type=int, default=5)
+    p.add_argument("--orient", action="store_true", help="the palm normal against the object's velocity as well")
+    p.add_argument("--iters", type=int, default=4, help="IK rounds a tick, warm-started from the last tick's pose")
+    p.add_argument("--lead", type=float, default=0.05, help="[s] the soonest meeting time from now")
+    p.add_argument("--until", choices=("hit", "handover"), default="hit",
+                   help="the IK runs the arm until the first palm hit or until the proactive brain starts")
+    p.add_argument("--after", choices=("brain", "still"), default="brain",
+                   help="then the reactive brain runs it, or it stands still")
+    p.add_argument("--fingers-up", action="store_true", help="with --orient: the finger axis as near up as it can")
+    p.add_argument("--json", default=None)
+    a = p.parse_args(argv)
+    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
+    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=0.0)
+    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    env.reactive = IKArm(env, reactive, AIM_POINT, a.orient, a.iters, a.lead, until=a.until, after=a.after,
+                         fingers_up=a.fingers_up)
+    m = measure(env, meta)
+    held = m["held"].astype(bool)
+    out = {"seed": a.seed, "throws": a.throws, "orient": a.orient, "iters": a.iters, "lead": a.lead,
+           "until": a.until, "after": a.after, "fingers_up": a.fingers_up,
+           "held": float(held.mean()), "held_count": int(held.sum()),
+           "held_by_shape": {s: float(held[m["shape"] == i].mean()) for i, s in
+                             enumerate(("sphere", "cube", "capsule", "prism"))},
+           "no_path": int(np.isnan(m["aim_offset_m"]).sum()),
+           "aim_offset_m_quartiles": quartiles(m["aim_offset_m"]),
+           "approach_deg_quartiles": quartiles(m["approach_deg"]),
+           "rel_speed_m_s_quartiles": quartiles(m["rel_speed_m_s"]),
+           "palm_up_quartiles": quartiles(m["palm_up"]), "fingers_up_quartiles": quartiles(m["fingers_up"]),
+           "along_palm": {d: float((m["along_palm"] == d).mean()) for d in sorted(set(m["along_palm"]) - {""})}}
+    for k, v in out.items():
+        print(f"{k}: {v}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

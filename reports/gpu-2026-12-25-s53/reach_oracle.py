@@ -1,0 +1,187 @@
+"""Session 53: could the arm have met the throws the pipeline misses? An inverse-kinematics oracle beside one run of
+the whole pipeline (as `catch` runs it: the shipped brains, the aim correction on; CPU), per throw.
+
+For each throw's whole ballistic path (from its start, 2 s, 10 ms apart) a damped least-squares solve over the 7 arm
+angles, inside their limits, from 4 starts (the throw's start pose, the limits' middle, 2 random poses), brings the
+correction's aim point (AIM_POINT on the palm) onto the path and the palm's normal against the object's velocity
+there (residual: the aim point to the path's nearest point [m], and 0.1 x (-v_hat - normal)). A throw is met by the
+oracle where a solution puts the point within 3 cm of the path with the palm at most 45 degrees off head-on (the
+recorded hand-overs are held 81-82% at 25-45 degrees, 34% at 65-90: TRAINING.md session 51) at a point the object
+reaches 0.15 s or more after the throw starts; in time where, besides, the arm at action_deg a tick per joint gets
+there from its start pose by then. The pipeline's outcome per throw is warp_hand.handover.measure's, so the script
+splits its misses into those the oracle meets and those it cannot, and checks itself on the held throws (the oracle
+must meet nearly all of them).
+
+    python reports/gpu-2026-12-25-s53/reach_oracle.py --seed 5 --throws 512 --json OUT.json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+import torch
+import warp as wp
+
+POS_TOL, ANGLE_TOL, MIN_T = 0.03, 60.0, 0.15
+RANDOM_STARTS = 6
+DAMPING, ORIENT_DAMPING, ITERS, POLISH, EPS = 0.02, 0.1, 80, 20, 1e-3
+
+
+class PalmIK:
+    """Batched task-priority IK of the arm for m rows: the aim point (AIM_POINT on the palm) onto a sampled path
+    (m, T, 3; velocities vel, sample times ts (T,), usable samples `late` (T,)), the palm normal against the
+    velocity there in what that leaves free (orient=False: the aim point alone; fingers_up: with it the finger axis
+    as near world up as that normal allows, as the brain's hand-overs mostly come: fingers up, the object moving
+    towards the wrist)."""
+
+    def __init__(self, re, m: int, point, orient: bool = True, fingers_up: bool = False):
+        from warp_hand.arm import ArmFK
+
+        self.re, self.m, self.orient, self.fingers_up = re, m, orient, fingers_up
+        self.fk = ArmFK(re.arm, m * 8, re.wp_device)
+        self.local = re.palm_centre + torch.tensor([*point, 0.0])
+        self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * EPS])
+        self.rows = torch.arange(m)
+        self.eye3, self.eye7 = torch.eye(3), torch.eye(7)
+
+    def pose(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The aim point, palm normal and finger axis at q and at q + EPS along each angle: (m, 8, 3) each."""
+        from warp_hand.envs.reactive import quat_matrix
+
+        m = self.m
+        qs = (q[:, None] + self.nudges).reshape(m * 8, 7).contiguous()
+        pos, rot = self.fk(wp.from_torch(qs))
+        R = quat_matrix(wp.to_torch(rot))
+        aim = wp.to_torch(pos) + (R @ self.local[:, None])[..., 0]
+        return aim.reshape(m, 8, 3), R[:, :, 2].reshape(m, 8, 3), R[:, :, 1].reshape(m, 8, 3)
+
+    def meet(self, aim, path, vel, ts, late):
+        """The path's point nearest the aim point (m, 3) among the usable samples, the unit velocity there and its
+        time from the path's start."""
+        from warp_hand.envs.reactive import nearest_on_segments
+
+        near, t = nearest_on_segments(path, aim)
+        d = (near - aim[:, None]).norm(dim=-1)
+        d = torch.where(late[1:][None], d, torch.inf)
+        k = d.argmin(dim=1)
+        vhat = torch.nn.functional.normalize(vel[self.rows, k], dim=1)
+        return near[self.rows, k], vhat, ts[k] + t[self.rows, k] * (ts[1] - ts[0])
+
+    def steps(self, q, path, vel, ts, late, iters: int, polish: int = 0) -> torch.Tensor:
+        """iters task-priority rounds from q (m, 7), then `polish` rounds of the aim point alone (a joint limit can
+        leave the two tasks in a tug); the angles, clamped to the limits each round."""
+        re, eye3, eye7 = self.re, self.eye3, self.eye7
+        for i in range(iters + polish):
+            aim, nrm, fing = self.pose(q)
+            near, vhat, _ = self.meet(aim[:, 0], path, vel, ts, late)
+            rp, ro = (near - aim[:, 0])[..., None], (-vhat - nrm[:, 0])[..., None]
+            Jo = ((nrm[:, 1:] - nrm[:, :1]) / EPS).transpose(1, 2)
+            if self.fingers_up:  # and the finger axis as near world up as that normal allows
+                up = torch.tensor([0.0, 1.0, 0.0]).expand_as(vhat)
+                want = torch.nn.functional.normalize(up - (up * -vhat).sum(1, keepdim=True) * -vhat, dim=1)
+                ro = torch.cat([ro, (want - fing[:, 0])[..., None]], dim=1)
+                Jo = torch.cat([Jo, ((fing[:, 1:] - fing[:, :1]) / EPS).transpose(1, 2)], dim=1)
+            Jp = ((aim[:, 1:] - aim[:, :1]) / EPS).transpose(1, 2)  # (m, 3, 7)
+            Jp_inv = Jp.transpose(1, 2) @ torch.linalg.inv(Jp @ Jp.transpose(1, 2) + DAMPING ** 2 * eye3)
+            dq = Jp_inv @ rp
+            if self.orient and i < iters:
+                JoN = Jo @ (eye7 - Jp_inv @ Jp)
+                k = Jo.shape[1]
+                dq = dq + JoN.transpose(1, 2) @ torch.linalg.solve(
+                    JoN @ JoN.transpose(1, 2) + ORIENT_DAMPING ** 2 * torch.eye(k), ro - Jo @ dq)
+            q = torch.minimum(torch.maximum(q + dq[..., 0].clamp(-0.2, 0.2), re.qmin), re.qmax)
+        return q
+
+    def judge(self, q, path, vel, ts, late):
+        """At q: the aim point's distance to the path [m], the palm's angle off head-on there [deg], the time."""
+        aim, nrm, _ = self.pose(q)
+        near, vhat, t_meet = self.meet(aim[:, 0], path, vel, ts, late)
+        angle = torch.rad2deg(torch.acos((-vhat * nrm[:, 0]).sum(1).clamp(-1, 1)))
+        return (near - aim[:, 0]).norm(dim=1), angle, t_meet
+
+
+def ballistic(re, p0: torch.Tensor, v0: torch.Tensor, ts: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Positions and velocities (n, T, 3) at times ts (T,) of throws from p0, v0 (n, 3)."""
+    return p0[:, None] + v0[:, None] * ts[:, None] + 0.5 * re.g * ts[:, None] ** 2, v0[:, None] + re.g * ts[:, None]
+
+
+def solve(re, p0: torch.Tensor, v0: torch.Tensor, q_starts: torch.Tensor, point,
+          fingers_up: bool = False) -> dict[str, torch.Tensor]:
+    """The oracle's solve for n throws (start p0, v0: (n, 3)) from S starts each (q_starts: (S, n, 7)): per throw the
+    best start's aim error [m], angle off head-on [deg], meeting time [s] and angles (n, 7)."""
+    S, n, _ = q_starts.shape
+    ts = torch.linspace(0.0, 2.0, 201)
+    path, vel = ballistic(re, p0, v0, ts)
+    path, vel = path.repeat(S, 1, 1), vel.repeat(S, 1, 1)
+    late = ts >= MIN_T  # the meeting point: not the throw's first MIN_T s
+    ik = PalmIK(re, S * n, point, fingers_up=fingers_up)
+    q = ik.steps(q_starts.reshape(S * n, 7).clone(), path, vel, ts, late, ITERS, POLISH)
+    err, angle, t_meet = ik.judge(q, path, vel, ts, late)
+    ticks = ((q - q_starts[0].repeat(S, 1)).abs().max(dim=1).values / math.radians(re.cfg.action_deg)).ceil()
+    ok = (err <= POS_TOL) & (angle <= ANGLE_TOL)
+    score = torch.where(ok, ticks, 1e6 + err / POS_TOL + angle / ANGLE_TOL)  # met: the one the arm reaches soonest
+    best = score.reshape(S, n).argmin(dim=0)
+    pick = lambda x: x.reshape(S, n, *x.shape[1:])[best, torch.arange(n)]  # noqa: E731
+    return {"err": pick(err), "angle": pick(angle), "t_meet": pick(t_meet), "ticks": pick(ticks), "q": pick(q)}
+
+
+def share(mask: np.ndarray, of: np.ndarray) -> dict:
+    return {"throws": int(of.sum()), "share": float(mask[of].mean()) if of.any() else None}
+
+
+def main(argv=None) -> int:
+    from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
+    from warp_hand.catching import catching_config
+    from warp_hand.envs.aim_assist import AIM_POINT
+    from warp_hand.envs.timing import TimingEnv
+    from warp_hand.handover import measure
+    from warp_hand.policies import load_brains
+
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--throws", type=int, default=512)
+    p.add_argument("--seed", type=int, default=5)
+    p.add_argument("--json", default=None)
+    a = p.parse_args(argv)
+    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
+    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=DEFAULT_AIM_GAIN,
+                             aim_deadband=DEFAULT_AIM_DEADBAND)
+    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    re = env.reactive_env
+    p0, v0, q0 = re.obj_pos.clone(), re.obj_vel.clone(), re.q.clone()
+    n = a.throws
+    g = torch.Generator().manual_seed(a.seed)
+    rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
+    starts = torch.cat([q0[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
+    o = solve(re, p0, v0, starts, AIM_POINT)
+    m = measure(env, meta)
+    held = m["held"].astype(bool)
+    off = m["aim_offset_m"]
+    met = ((o["err"] <= POS_TOL) & (o["angle"] <= ANGLE_TOL)).numpy()
+    in_time = met & (o["ticks"] * env.tick <= o["t_meet"]).numpy()
+    pos_only = (o["err"] <= POS_TOL).numpy()
+    arm_miss = ~held & (np.isnan(off) | (off >= 0.11))
+    out = {"seed": a.seed, "throws": n, "held": float(held.mean()), "tick_s": env.tick,
+           "oracle_met": float(met.mean()), "oracle_in_time": float(in_time.mean()),
+           "oracle_position_only": float(pos_only.mean()),
+           "held_throws_met": share(met, held), "held_throws_in_time": share(in_time, held),
+           "arm_misses_met": share(met, arm_miss), "arm_misses_in_time": share(in_time, arm_miss),
+           "arm_misses_position_only": share(pos_only, arm_miss),
+           "other_misses_met": share(met, ~held & ~arm_miss),
+           "unmet_throws_held": share(held, ~met),
+           "err_cm_quartiles_unmet": np.percentile(100 * o["err"].numpy()[~met], [25, 50, 75]).round(1).tolist()
+           if (~met).any() else None,
+           "angle_deg_quartiles_unmet": np.percentile(o["angle"].numpy()[~met], [25, 50, 75]).round(1).tolist()
+           if (~met).any() else None}
+    for k, v in out.items():
+        print(f"{k}: {v}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

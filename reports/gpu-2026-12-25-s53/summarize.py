@@ -1,0 +1,55 @@
+"""Session 53's comparisons: the arena runs beside session 52's soft brain (l60) against the shipped brains, on the GPU
+seeds 22-33 (2,048 throws each, `seeds/`) and the 23 CPU seeds (512 each, `cpu_plain6/`), and the reach oracle's
+figures (`reach_oracle/`). Run from the repository root: python reports/gpu-2026-12-25-s53/summarize.py"""
+import glob
+import json
+import re
+import statistics
+
+HERE, S52 = "reports/gpu-2026-12-25-s53", "reports/gpu-2026-12-25-s52"
+
+
+def held(pattern: str) -> dict[int, int]:
+    """Seed -> throws held, from the pipeline JSONs matching pattern (a whole file, or its last line: the GPU's)."""
+    out = {}
+    for f in glob.glob(pattern):
+        text = open(f).read().strip()
+        r = json.loads(text if text.startswith("{\n") else text.splitlines()[-1])
+        out[int(re.search(r"_s(\d+)\.json$", f).group(1))] = round(r["held"] * r["envs"])
+    return out
+
+
+def against(name: str, new: dict[int, int], base: dict[int, int]) -> None:
+    seeds = sorted(new)
+    d = [new[s] - base[s] for s in seeds]
+    t = statistics.mean(d) / (statistics.stdev(d) / len(d) ** 0.5)
+    print(f"{name}: {sum(new.values()):,} against {sum(base[s] for s in seeds):,} on seeds {seeds[0]}-{seeds[-1]} "
+          f"({len(seeds)}): {sum(d):+d} (ahead on {sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, "
+          f"paired t {t:.2f})")
+
+
+gpu_base = held(f"{S52}/seeds/seeds_l60_s*.json")
+for run in ("edges", "plain", "plain85"):
+    against(f"GPU {run}", held(f"{HERE}/seeds/seeds_{run}_s*.json"), gpu_base)
+cpu = held(f"{HERE}/cpu_plain6/cpu_plain6_s*.json")
+cpu_base = held(f"{S52}/cpu_l60/cpu_l60_s*.json")
+against("CPU plain (6 min)", cpu, cpu_base)
+for lo, hi in ((5, 9), (15, 20)):
+    print(f"  seeds {lo}-{hi}: {sum(cpu[s] for s in range(lo, hi + 1)):,} against "
+          f"{sum(cpu_base[s] for s in range(lo, hi + 1)):,}")
+oracle = [json.load(open(f)) for f in sorted(glob.glob(f"{HERE}/reach_oracle/reach_oracle_s*.json"))]
+if oracle:
+    def pooled(key: str) -> str:
+        n = sum(o[key]["throws"] for o in oracle)
+        k = sum(round(o[key]["share"] * o[key]["throws"]) for o in oracle if o[key]["throws"])
+        return f"{k} of {n} ({k / n:.1%})"
+    throws = sum(o["throws"] for o in oracle)
+    print(f"reach oracle, seeds {[o['seed'] for o in oracle]} ({throws} throws, held "
+          f"{sum(round(o['held'] * o['throws']) for o in oracle)}):")
+    for key in ("held_throws_met", "held_throws_in_time", "arm_misses_position_only", "arm_misses_met",
+                "arm_misses_in_time", "other_misses_met", "unmet_throws_held"):
+        print(f"  {key}: {pooled(key)}")
+for f in sorted(glob.glob(f"{HERE}/ik_arm/ik_arm_*.json")):
+    r = json.load(open(f))
+    extra = f", towards the wrist {r['along_palm'].get('towards the wrist', 0):.1%}" if "along_palm" in r else ""
+    print(f"IK arm {f.rsplit('/', 1)[1][7:-5]}: {r['held_count']} of {r['throws']} (seed {r['seed']}){extra}")
