@@ -62,7 +62,7 @@ def test_edge_share_aims_that_share_of_the_throws_at_the_workspace_edges():
 
 def test_edge_targets_are_drawn_in_few_rounds(monkeypatch):
     """Session 53: a reset with edge_share on draws EDGE_DRAWS candidates a target at once; one candidate a round took
-    7-31 rounds (each a host sync on the GPU) for 4-256 targets and halved the arena's iteration rate."""
+    7-31 rounds (each a host sync on the GPU) for 4-256 targets, the likely cause of the edges arena's half rate."""
     from warp_hand.envs import reactive
 
     env = ReactiveEnv(256, cfg=ReactiveConfig(seed=3, edge_share=1.0))

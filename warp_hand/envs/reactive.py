@@ -401,7 +401,8 @@ class ReactiveEnv(BatchedVecEnv):
         todo = torch.ones(n, dtype=torch.bool, device=dev)
         edge = u(n) < c.edge_share if c.edge_share > 0 else None
         # session 53: with edges on, EDGE_DRAWS candidates a target a round and the first that fits taken (one draw a
-        # round took 7-31 rounds a reset, each a host sync, and halved the arena's GPU rate); off, one, as before
+        # round took 7-31 rounds a reset, each a host sync: the likely cause of the edges arena's half rate on the
+        # GPU); off, one, as before
         m = 1 if edge is None else EDGE_DRAWS
         while todo.any():
             k = int(todo.sum())
