@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 import torch
-from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, solve
+from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, solve, velocity_frame
 
 
 class IKArm:
@@ -26,10 +26,10 @@ class IKArm:
     hit, the brain's after."""
 
     def __init__(self, env, brain, point, orient: bool, iters: int, lead: float, horizon: float = 1.5,
-                 polish: int = 2, until: str = "hit", after: str = "brain", fingers_up: bool = False):
+                 polish: int = 2, until: str = "hit", after: str = "brain", fingers_up: bool = False, frame=None):
         self.env, self.brain, self.iters, self.polish, self.point = env, brain, iters, polish, point
         self.until, self.after = until, after
-        self.ik = PalmIK(env.reactive_env, env.num_envs, point, orient=orient, fingers_up=fingers_up)
+        self.ik = PalmIK(env.reactive_env, env.num_envs, point, orient=orient, fingers_up=fingers_up, frame=frame)
         self.ts = torch.linspace(0.0, horizon, int(round(horizon / 0.02)) + 1)
         self.late = self.ts >= lead  # meet the object no sooner than `lead` s from now
         self.q_goal = None
@@ -42,12 +42,31 @@ class IKArm:
             g = torch.Generator().manual_seed(0)
             rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
             starts = torch.cat([re.q[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
-            self.q_goal = solve(re, re.obj_pos, re.obj_vel, starts, self.point, self.ik.fingers_up)["q"]
+            self.q_goal = solve(re, re.obj_pos, re.obj_vel, starts, self.point, self.ik.fingers_up,
+                                self.ik.frame)["q"]
         path, vel = ballistic(re, re.obj_pos, re.obj_vel, self.ts)
         self.q_goal = self.ik.steps(self.q_goal, path, vel, self.ts, self.late, self.iters, self.polish)
         step = ((self.q_goal - re.q) / math.radians(re.cfg.action_deg)).clamp(-1.0, 1.0)
         done = self.env.palm_hit if self.until == "hit" else self.env.pro_on
         return torch.where(done[:, None], act if self.after == "brain" else torch.zeros_like(act), step)
+
+
+def brain_frame(banks: list[str]) -> tuple[torch.Tensor, float]:
+    """The held hand-overs' hand axes in velocity_frame of the object's velocity (rel_vel + palm_vel), averaged (the
+    rotation nearest the sum), and the median angle [deg] of the hand-overs from it."""
+    from warp_hand.envs.reactive import quat_matrix
+
+    rel = []
+    for f in banks:
+        d = np.load(f)
+        h = d["held"]
+        v = torch.nn.functional.normalize(torch.tensor(d["rel_vel"][h] + d["palm_vel"][h]), dim=1)
+        rel.append(velocity_frame(v).transpose(1, 2) @ quat_matrix(torch.tensor(d["wrist_rot"][h])))
+    rel = torch.cat(rel)
+    U, _, Vt = torch.linalg.svd(rel.sum(0))
+    M = U @ torch.diag(torch.tensor([1.0, 1.0, float(torch.det(U @ Vt))])) @ Vt
+    angle = torch.rad2deg(torch.acos(((torch.einsum("nij,ij->n", rel, M) - 1) / 2).clamp(-1, 1)))
+    return M, float(angle.median())
 
 
 def quartiles(x: np.ndarray) -> list[float]:
@@ -73,17 +92,25 @@ def main(argv=None) -> int:
     p.add_argument("--after", choices=("brain", "still"), default="brain",
                    help="then the reactive brain runs it, or it stands still")
     p.add_argument("--fingers-up", action="store_true", help="with --orient: the finger axis as near up as it can")
+    p.add_argument("--brain-frame", nargs="*", default=None, metavar="BANK",
+                   help="with --orient: the hand's axes as the held hand-overs of these banks have them against the "
+                        "object's velocity, on average (default banks: session 51's four)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
     timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=0.0)
     env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    frame = spread = None
+    if a.brain_frame is not None:
+        banks = a.brain_frame or [f"assets/handover/pipeline_s45_s{s}.npz" for s in (60, 61, 62, 63)]
+        frame, spread = brain_frame(banks)
     env.reactive = IKArm(env, reactive, AIM_POINT, a.orient, a.iters, a.lead, until=a.until, after=a.after,
-                         fingers_up=a.fingers_up)
+                         fingers_up=a.fingers_up, frame=frame)
     m = measure(env, meta)
     held = m["held"].astype(bool)
     out = {"seed": a.seed, "throws": a.throws, "orient": a.orient, "iters": a.iters, "lead": a.lead,
            "until": a.until, "after": a.after, "fingers_up": a.fingers_up,
+           "brain_frame": frame.tolist() if frame is not None else None, "brain_frame_spread_deg": spread,
            "held": float(held.mean()), "held_count": int(held.sum()),
            "held_by_shape": {s: float(held[m["shape"] == i].mean()) for i, s in
                              enumerate(("sphere", "cube", "capsule", "prism"))},

@@ -35,12 +35,13 @@ class PalmIK:
     (m, T, 3; velocities vel, sample times ts (T,), usable samples `late` (T,)), the palm normal against the
     velocity there in what that leaves free (orient=False: the aim point alone; fingers_up: with it the finger axis
     as near world up as that normal allows, as the brain's hand-overs mostly come: fingers up, the object moving
-    towards the wrist)."""
+    towards the wrist; frame, a (3, 3) rotation: the hand's axes as that rotation of velocity_frame's, normal and
+    finger axis both)."""
 
-    def __init__(self, re, m: int, point, orient: bool = True, fingers_up: bool = False):
+    def __init__(self, re, m: int, point, orient: bool = True, fingers_up: bool = False, frame=None):
         from warp_hand.arm import ArmFK
 
-        self.re, self.m, self.orient, self.fingers_up = re, m, orient, fingers_up
+        self.re, self.m, self.orient, self.fingers_up, self.frame = re, m, orient, fingers_up, frame
         self.fk = ArmFK(re.arm, m * 8, re.wp_device)
         self.local = re.palm_centre + torch.tensor([*point, 0.0])
         self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * EPS])
@@ -79,7 +80,11 @@ class PalmIK:
             near, vhat, _ = self.meet(aim[:, 0], path, vel, ts, late)
             rp, ro = (near - aim[:, 0])[..., None], (-vhat - nrm[:, 0])[..., None]
             Jo = ((nrm[:, 1:] - nrm[:, :1]) / EPS).transpose(1, 2)
-            if self.fingers_up:  # and the finger axis as near world up as that normal allows
+            if self.frame is not None:  # the normal and the finger axis of velocity_frame(vhat) @ frame
+                want = velocity_frame(vhat) @ self.frame
+                ro = torch.cat([(want[:, :, 2] - nrm[:, 0])[..., None], (want[:, :, 1] - fing[:, 0])[..., None]], 1)
+                Jo = torch.cat([Jo, ((fing[:, 1:] - fing[:, :1]) / EPS).transpose(1, 2)], dim=1)
+            elif self.fingers_up:  # and the finger axis as near world up as that normal allows
                 up = torch.tensor([0.0, 1.0, 0.0]).expand_as(vhat)
                 want = torch.nn.functional.normalize(up - (up * -vhat).sum(1, keepdim=True) * -vhat, dim=1)
                 ro = torch.cat([ro, (want - fing[:, 0])[..., None]], dim=1)
@@ -103,13 +108,21 @@ class PalmIK:
         return (near - aim[:, 0]).norm(dim=1), angle, t_meet
 
 
+def velocity_frame(vhat: torch.Tensor) -> torch.Tensor:
+    """(n, 3, 3): columns -vhat (towards where the object comes from), world up made normal to it, their cross."""
+    e1 = -vhat
+    up = torch.tensor([0.0, 1.0, 0.0]).expand_as(e1)
+    e2 = torch.nn.functional.normalize(up - (up * e1).sum(1, keepdim=True) * e1, dim=1)
+    return torch.stack([e1, e2, torch.cross(e1, e2, dim=1)], dim=2)
+
+
 def ballistic(re, p0: torch.Tensor, v0: torch.Tensor, ts: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """Positions and velocities (n, T, 3) at times ts (T,) of throws from p0, v0 (n, 3)."""
     return p0[:, None] + v0[:, None] * ts[:, None] + 0.5 * re.g * ts[:, None] ** 2, v0[:, None] + re.g * ts[:, None]
 
 
 def solve(re, p0: torch.Tensor, v0: torch.Tensor, q_starts: torch.Tensor, point,
-          fingers_up: bool = False) -> dict[str, torch.Tensor]:
+          fingers_up: bool = False, frame=None) -> dict[str, torch.Tensor]:
     """The oracle's solve for n throws (start p0, v0: (n, 3)) from S starts each (q_starts: (S, n, 7)): per throw the
     best start's aim error [m], angle off head-on [deg], meeting time [s] and angles (n, 7)."""
     S, n, _ = q_starts.shape
@@ -117,7 +130,7 @@ def solve(re, p0: torch.Tensor, v0: torch.Tensor, q_starts: torch.Tensor, point,
     path, vel = ballistic(re, p0, v0, ts)
     path, vel = path.repeat(S, 1, 1), vel.repeat(S, 1, 1)
     late = ts >= MIN_T  # the meeting point: not the throw's first MIN_T s
-    ik = PalmIK(re, S * n, point, fingers_up=fingers_up)
+    ik = PalmIK(re, S * n, point, fingers_up=fingers_up, frame=frame)
     q = ik.steps(q_starts.reshape(S * n, 7).clone(), path, vel, ts, late, ITERS, POLISH)
     err, angle, t_meet = ik.judge(q, path, vel, ts, late)
     ticks = ((q - q_starts[0].repeat(S, 1)).abs().max(dim=1).values / math.radians(re.cfg.action_deg)).ceil()
