@@ -188,6 +188,13 @@ def main(argv=None) -> int:
            if (~met).any() else None,
            "angle_deg_quartiles_unmet": np.percentile(o["angle"].numpy()[~met], [25, 50, 75]).round(1).tolist()
            if (~met).any() else None}
+    # the hand-over's approach (measure's: against the velocity relative to the palm) of the held throws and of the
+    # arm's misses: are those misses grazing arrivals (a path near the palm but along its plane)?
+    for name, sel in (("held", held), ("arm_misses", arm_miss)):
+        ang = m["approach_deg"][sel]
+        ang = ang[~np.isnan(ang)]
+        out[f"approach_deg_quartiles_{name}"] = np.percentile(ang, [25, 50, 75]).round(1).tolist() if len(ang) else None
+        out[f"approach_over_70_deg_{name}"] = float((ang > 70).mean()) if len(ang) else None
     for k, v in out.items():
         print(f"{k}: {v}")
     if a.json:

@@ -49,6 +49,11 @@ if oracle:
     for key in ("held_throws_met", "held_throws_in_time", "arm_misses_position_only", "arm_misses_met",
                 "arm_misses_in_time", "other_misses_met", "unmet_throws_held"):
         print(f"  {key}: {pooled(key)}")
+    for o in oracle:
+        if "approach_deg_quartiles_held" in o:
+            print(f"  seed {o['seed']}: approach (25/50/75%) held {o['approach_deg_quartiles_held']}, arm misses "
+                  f"{o['approach_deg_quartiles_arm_misses']}; over 70 degrees {o['approach_over_70_deg_held']:.1%} "
+                  f"and {o['approach_over_70_deg_arm_misses']:.1%}")
 for f in sorted(glob.glob(f"{HERE}/ik_arm/ik_arm_*.json")):
     r = json.load(open(f))
     extra = f", towards the wrist {r['along_palm'].get('towards the wrist', 0):.1%}" if "along_palm" in r else ""
