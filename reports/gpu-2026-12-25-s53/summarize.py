@@ -58,3 +58,7 @@ for f in sorted(glob.glob(f"{HERE}/ik_arm/ik_arm_*.json")):
     r = json.load(open(f))
     extra = f", towards the wrist {r['along_palm'].get('towards the wrist', 0):.1%}" if "along_palm" in r else ""
     print(f"IK arm {f.rsplit('/', 1)[1][7:-5]}: {r['held_count']} of {r['throws']} (seed {r['seed']}){extra}")
+for f in sorted(glob.glob(f"{HERE}/grazing_tilt/tilt_*.json")):
+    r = json.load(open(f))
+    print(f"grazing tilt gain {r['gain']}, within {r.get('within_s', 'any')} s: {r['held_count']} of {r['throws']} "
+          f"(seed {r['seed']}), {r['tilted_throws']} met the tilt's test")
