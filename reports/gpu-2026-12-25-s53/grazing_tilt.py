@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 import torch
-from reach_oracle import DAMPING, EPS, ORIENT_DAMPING, PalmIK
+from reach_oracle import EPS, PalmIK, catch_pipeline, pinv_first, second_task
 
 
 class GrazingTilt:
@@ -45,21 +45,13 @@ class GrazingTilt:
         want = math.cos(self.target) * -vhat + math.sin(self.target) * side
         Jp = ((aim[:, 1:] - aim[:, :1]) / EPS).transpose(1, 2)
         Jo = ((nrm[:, 1:] - nrm[:, :1]) / EPS).transpose(1, 2)
-        eye3 = torch.eye(3)
-        Jp_inv = Jp.transpose(1, 2) @ torch.linalg.inv(Jp @ Jp.transpose(1, 2) + DAMPING ** 2 * eye3)
-        JoN = Jo @ (torch.eye(7) - Jp_inv @ Jp)
-        dq = (JoN.transpose(1, 2) @ torch.linalg.solve(JoN @ JoN.transpose(1, 2) + ORIENT_DAMPING ** 2 * eye3,
-                                                         (want - n0)[..., None]))[..., 0]
+        dq = second_task(Jp, pinv_first(Jp), Jo, (want - n0)[..., None])[..., 0]
         self.turned |= on
         return step + dq * self.gain / math.radians(re.cfg.action_deg) * on[:, None]
 
 
 def main(argv=None) -> int:
-    from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
-    from warp_hand.catching import catching_config
-    from warp_hand.envs.timing import TimingEnv
     from warp_hand.handover import measure
-    from warp_hand.policies import load_brains
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--throws", type=int, default=512)
@@ -71,10 +63,7 @@ def main(argv=None) -> int:
                    help="[s] only while the object is at most this far off in time (its distance over its speed)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
-    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
-    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=DEFAULT_AIM_GAIN,
-                             aim_deadband=DEFAULT_AIM_DEADBAND)
-    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    env, _, meta = catch_pipeline(a.throws, a.seed)
     tilt = GrazingTilt(env, env._aim, a.gain, a.max_deg, a.target_deg, a.within)
     env._aim = tilt
     m = measure(env, meta)

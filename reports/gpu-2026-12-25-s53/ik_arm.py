@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 import torch
-from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, solve, velocity_frame
+from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, catch_pipeline, solve, velocity_frame
 
 
 class IKArm:
@@ -75,11 +75,8 @@ def quartiles(x: np.ndarray) -> list[float]:
 
 
 def main(argv=None) -> int:
-    from warp_hand.catching import catching_config
     from warp_hand.envs.aim_assist import AIM_POINT
-    from warp_hand.envs.timing import TimingEnv
     from warp_hand.handover import measure
-    from warp_hand.policies import load_brains
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--throws", type=int, default=512)
@@ -97,9 +94,7 @@ def main(argv=None) -> int:
                         "object's velocity, on average (default banks: session 51's four)")
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
-    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
-    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=0.0)
-    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    env, reactive, meta = catch_pipeline(a.throws, a.seed, correction=False)
     frame = spread = None
     if a.brain_frame is not None:
         banks = a.brain_frame or [f"assets/handover/pipeline_s45_s{s}.npz" for s in (60, 61, 62, 63)]

@@ -30,6 +30,19 @@ RANDOM_STARTS = 6
 DAMPING, ORIENT_DAMPING, ITERS, POLISH, EPS = 0.02, 0.1, 80, 20, 1e-3
 
 
+def second_task(Jp: torch.Tensor, Jp_inv: torch.Tensor, Jo: torch.Tensor, r: torch.Tensor) -> torch.Tensor:
+    """The damped least-squares step (m, 7, 1) towards residual r (m, k, 1) of task Jo (m, k, 7) in the null space
+    of the first task Jp (m, 3, 7; Jp_inv its damped pseudo-inverse)."""
+    JoN = Jo @ (torch.eye(7) - Jp_inv @ Jp)
+    return JoN.transpose(1, 2) @ torch.linalg.solve(
+        JoN @ JoN.transpose(1, 2) + ORIENT_DAMPING ** 2 * torch.eye(Jo.shape[1]), r)
+
+
+def pinv_first(Jp: torch.Tensor) -> torch.Tensor:
+    """The damped pseudo-inverse (m, 7, 3) of the aim point's Jacobian Jp (m, 3, 7)."""
+    return Jp.transpose(1, 2) @ torch.linalg.inv(Jp @ Jp.transpose(1, 2) + DAMPING ** 2 * torch.eye(3))
+
+
 class PalmIK:
     """Batched task-priority IK of the arm for m rows: the aim point (AIM_POINT on the palm) onto a sampled path
     (m, T, 3; velocities vel, sample times ts (T,), usable samples `late` (T,)), the palm normal against the
@@ -46,7 +59,6 @@ class PalmIK:
         self.local = re.palm_centre + torch.tensor([*point, 0.0])
         self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * EPS])
         self.rows = torch.arange(m)
-        self.eye3, self.eye7 = torch.eye(3), torch.eye(7)
 
     def pose(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """The aim point, palm normal and finger axis at q and at q + EPS along each angle: (m, 8, 3) each."""
@@ -74,7 +86,7 @@ class PalmIK:
     def steps(self, q, path, vel, ts, late, iters: int, polish: int = 0) -> torch.Tensor:
         """iters task-priority rounds from q (m, 7), then `polish` rounds of the aim point alone (a joint limit can
         leave the two tasks in a tug); the angles, clamped to the limits each round."""
-        re, eye3, eye7 = self.re, self.eye3, self.eye7
+        re = self.re
         for i in range(iters + polish):
             aim, nrm, fing = self.pose(q)
             near, vhat, _ = self.meet(aim[:, 0], path, vel, ts, late)
@@ -90,13 +102,10 @@ class PalmIK:
                 ro = torch.cat([ro, (want - fing[:, 0])[..., None]], dim=1)
                 Jo = torch.cat([Jo, ((fing[:, 1:] - fing[:, :1]) / EPS).transpose(1, 2)], dim=1)
             Jp = ((aim[:, 1:] - aim[:, :1]) / EPS).transpose(1, 2)  # (m, 3, 7)
-            Jp_inv = Jp.transpose(1, 2) @ torch.linalg.inv(Jp @ Jp.transpose(1, 2) + DAMPING ** 2 * eye3)
+            Jp_inv = pinv_first(Jp)
             dq = Jp_inv @ rp
             if self.orient and i < iters:
-                JoN = Jo @ (eye7 - Jp_inv @ Jp)
-                k = Jo.shape[1]
-                dq = dq + JoN.transpose(1, 2) @ torch.linalg.solve(
-                    JoN @ JoN.transpose(1, 2) + ORIENT_DAMPING ** 2 * torch.eye(k), ro - Jo @ dq)
+                dq = dq + second_task(Jp, Jp_inv, Jo, ro - Jo @ dq)
             q = torch.minimum(torch.maximum(q + dq[..., 0].clamp(-0.2, 0.2), re.qmin), re.qmax)
         return q
 
@@ -141,27 +150,34 @@ def solve(re, p0: torch.Tensor, v0: torch.Tensor, q_starts: torch.Tensor, point,
     return {"err": pick(err), "angle": pick(angle), "t_meet": pick(t_meet), "ticks": pick(ticks), "q": pick(q)}
 
 
+def catch_pipeline(throws: int, seed: int, correction: bool = True):
+    """The whole pipeline as `catch` runs it on the CPU (the shipped brains; the scripted aim correction on, or off):
+    (TimingEnv, its reactive brain, its meta brain)."""
+    from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
+    from warp_hand.catching import catching_config
+    from warp_hand.envs.timing import TimingEnv
+    from warp_hand.policies import load_brains
+
+    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", seed, None)
+    timing = catching_config(meta, hand="soft", seed=seed, aim_gain=DEFAULT_AIM_GAIN if correction else 0.0,
+                             aim_deadband=DEFAULT_AIM_DEADBAND)
+    return TimingEnv(throws, reactive, proactive, "cpu", timing), reactive, meta
+
+
 def share(mask: np.ndarray, of: np.ndarray) -> dict:
     return {"throws": int(of.sum()), "share": float(mask[of].mean()) if of.any() else None}
 
 
 def main(argv=None) -> int:
-    from warp_hand.aim_gain import DEFAULT_AIM_DEADBAND, DEFAULT_AIM_GAIN
-    from warp_hand.catching import catching_config
     from warp_hand.envs.aim_assist import AIM_POINT
-    from warp_hand.envs.timing import TimingEnv
     from warp_hand.handover import measure
-    from warp_hand.policies import load_brains
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--throws", type=int, default=512)
     p.add_argument("--seed", type=int, default=5)
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
-    reactive, proactive, meta = load_brains(None, "soft", "trained", "trained", a.seed, None)
-    timing = catching_config(meta, hand="soft", seed=a.seed, aim_gain=DEFAULT_AIM_GAIN,
-                             aim_deadband=DEFAULT_AIM_DEADBAND)
-    env = TimingEnv(a.throws, reactive, proactive, "cpu", timing)
+    env, _, meta = catch_pipeline(a.throws, a.seed)
     re = env.reactive_env
     p0, v0, q0 = re.obj_pos.clone(), re.obj_vel.clone(), re.q.clone()
     n = a.throws
