@@ -62,3 +62,7 @@ for f in sorted(glob.glob(f"{HERE}/grazing_tilt/tilt_*.json")):
     r = json.load(open(f))
     print(f"grazing tilt gain {r['gain']}, within {r.get('within_s', 'any')} s: {r['held_count']} of {r['throws']} "
           f"(seed {r['seed']}), {r['tilted_throws']} met the tilt's test")
+for f in sorted(glob.glob(f"{HERE}/graze_deadband/db_*.json")):
+    r = json.load(open(f))
+    print(f"grazing deadband floor {r['floor']}: {r['held_count']} of {r['throws']} (seed {r['seed']}), "
+          f"{r['approach_over_70_deg']:.1%} over 70 degrees")
