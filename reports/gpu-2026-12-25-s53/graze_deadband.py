@@ -11,13 +11,12 @@ brains; CPU); --floor 1 is the correction as shipped.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
 import numpy as np
 import torch
-from reach_oracle import catch_pipeline
+from reach_oracle import catch_pipeline, report
 
 
 class GrazeDeadband:
@@ -60,12 +59,7 @@ def main(argv=None) -> int:
            "held": float(held.mean()), "held_count": int(held.sum()),
            "approach_over_70_deg": float((m["approach_deg"] > 70).mean()),
            "aim_offset_11_cm_or_none": float(((m["aim_offset_m"] >= 0.11) | np.isnan(m["aim_offset_m"])).mean())}
-    for k, v in out.items():
-        print(f"{k}: {v}")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
-    return 0
+    return report(out, a.json)
 
 
 if __name__ == "__main__":

@@ -11,13 +11,12 @@ of the aim point's motion (PalmIK's task priority: the aim point stays put to fi
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
 import numpy as np
 import torch
-from reach_oracle import EPS, PalmIK, catch_pipeline, pinv_first, second_task
+from reach_oracle import EPS, PalmIK, catch_pipeline, pinv_first, report, second_task
 
 
 class GrazingTilt:
@@ -75,12 +74,7 @@ def main(argv=None) -> int:
            "held_of_tilted": float(held[tilt.turned.numpy()].mean()) if tilt.turned.any() else None,
            "approach_deg_quartiles": np.percentile(ang, [25, 50, 75]).round(1).tolist(),
            "approach_over_70_deg": float((ang > 70).mean())}
-    for k, v in out.items():
-        print(f"{k}: {v}")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
-    return 0
+    return report(out, a.json)
 
 
 if __name__ == "__main__":

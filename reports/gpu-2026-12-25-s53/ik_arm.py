@@ -12,13 +12,12 @@ measure's hand-over figures.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
 import numpy as np
 import torch
-from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, catch_pipeline, solve, velocity_frame
+from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, catch_pipeline, report, solve, velocity_frame
 
 
 class IKArm:
@@ -115,12 +114,7 @@ def main(argv=None) -> int:
            "rel_speed_m_s_quartiles": quartiles(m["rel_speed_m_s"]),
            "palm_up_quartiles": quartiles(m["palm_up"]), "fingers_up_quartiles": quartiles(m["fingers_up"]),
            "along_palm": {d: float((m["along_palm"] == d).mean()) for d in sorted(set(m["along_palm"]) - {""})}}
-    for k, v in out.items():
-        print(f"{k}: {v}")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
-    return 0
+    return report(out, a.json)
 
 
 if __name__ == "__main__":

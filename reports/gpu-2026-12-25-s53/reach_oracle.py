@@ -164,6 +164,16 @@ def catch_pipeline(throws: int, seed: int, correction: bool = True):
     return TimingEnv(throws, reactive, proactive, "cpu", timing), reactive, meta
 
 
+def report(out: dict, path: str | None) -> int:
+    """Prints the figures a line each and writes them as JSON to path (None: not); 0, main's exit status."""
+    for k, v in out.items():
+        print(f"{k}: {v}")
+    if path:
+        with open(path, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
 def share(mask: np.ndarray, of: np.ndarray) -> dict:
     return {"throws": int(of.sum()), "share": float(mask[of].mean()) if of.any() else None}
 
@@ -211,12 +221,7 @@ def main(argv=None) -> int:
         ang = ang[~np.isnan(ang)]
         out[f"approach_deg_quartiles_{name}"] = np.percentile(ang, [25, 50, 75]).round(1).tolist() if len(ang) else None
         out[f"approach_over_70_deg_{name}"] = float((ang > 70).mean()) if len(ang) else None
-    for k, v in out.items():
-        print(f"{k}: {v}")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
-    return 0
+    return report(out, a.json)
 
 
 if __name__ == "__main__":
