@@ -16,7 +16,7 @@ import sys
 
 import numpy as np
 import torch
-from reach_oracle import EPS, PalmIK, catch_pipeline, pinv_first, report, second_task
+from reach_oracle import PalmIK, catch_pipeline, pinv_first, report, second_task
 
 
 class GrazingTilt:
@@ -32,18 +32,15 @@ class GrazingTilt:
     def correction(self, mask: torch.Tensor) -> torch.Tensor:
         re = self.env.reactive_env
         step = self.aim.correction(mask)
-        aim, nrm, _ = self.ik.pose(re.q)
+        (aim, n0, _), (Jp, Jo, _) = self.ik.jacobians(re.q)
         vhat = torch.nn.functional.normalize(re.obj_vel, dim=1)
-        _, ahead = self.aim.path_error(aim[:, 0])
-        n0 = nrm[:, 0]
+        _, ahead = self.aim.path_error(aim)
         cos = (-vhat * n0).sum(1)
-        soon = (re.obj_pos - aim[:, 0]).norm(dim=1) / re.obj_vel.norm(dim=1).clamp(min=1e-6) < self.within
+        soon = (re.obj_pos - aim).norm(dim=1) / re.obj_vel.norm(dim=1).clamp(min=1e-6) < self.within
         on = mask & ahead & soon & (cos < self.max_cos)
         # the wanted normal: -v turned back towards the present normal, to `target` off head-on
         side = torch.nn.functional.normalize(n0 - cos[:, None] * -vhat, dim=1)
         want = math.cos(self.target) * -vhat + math.sin(self.target) * side
-        Jp = ((aim[:, 1:] - aim[:, :1]) / EPS).transpose(1, 2)
-        Jo = ((nrm[:, 1:] - nrm[:, :1]) / EPS).transpose(1, 2)
         dq = second_task(Jp, pinv_first(Jp), Jo, (want - n0)[..., None])[..., 0]
         self.turned |= on
         return step + dq * self.gain / math.radians(re.cfg.action_deg) * on[:, None]

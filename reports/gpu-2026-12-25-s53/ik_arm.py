@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 import torch
-from reach_oracle import RANDOM_STARTS, PalmIK, ballistic, catch_pipeline, report, solve, velocity_frame
+from reach_oracle import FINGERS_UP_FRAME, PalmIK, catch_pipeline, flight, oracle_starts, report, solve, velocity_frame
 
 
 class IKArm:
@@ -25,10 +25,10 @@ class IKArm:
     hit, the brain's after."""
 
     def __init__(self, env, brain, point, orient: bool, iters: int, lead: float, horizon: float = 1.5,
-                 polish: int = 2, until: str = "hit", after: str = "brain", fingers_up: bool = False, frame=None):
+                 polish: int = 2, until: str = "hit", after: str = "brain", frame=None):
         self.env, self.brain, self.iters, self.polish, self.point = env, brain, iters, polish, point
         self.until, self.after = until, after
-        self.ik = PalmIK(env.reactive_env, env.num_envs, point, orient=orient, fingers_up=fingers_up, frame=frame)
+        self.ik = PalmIK(env.reactive_env, env.num_envs, point, orient=orient, frame=frame)
         self.ts = torch.linspace(0.0, horizon, int(round(horizon / 0.02)) + 1)
         self.late = self.ts >= lead  # meet the object no sooner than `lead` s from now
         self.q_goal = None
@@ -37,13 +37,8 @@ class IKArm:
         re = self.env.reactive_env
         act = self.brain(obs)
         if self.q_goal is None:  # the first tick: the oracle's whole solve from its starts
-            n = re.num_envs
-            g = torch.Generator().manual_seed(0)
-            rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
-            starts = torch.cat([re.q[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
-            self.q_goal = solve(re, re.obj_pos, re.obj_vel, starts, self.point, self.ik.fingers_up,
-                                self.ik.frame)["q"]
-        path, vel = ballistic(re, re.obj_pos, re.obj_vel, self.ts)
+            self.q_goal = solve(re, oracle_starts(re, 0), self.point, self.ik.frame)["q"]
+        path, vel = flight(re, self.ts)
         self.q_goal = self.ik.steps(self.q_goal, path, vel, self.ts, self.late, self.iters, self.polish)
         step = ((self.q_goal - re.q) / math.radians(re.cfg.action_deg)).clamp(-1.0, 1.0)
         done = self.env.palm_hit if self.until == "hit" else self.env.pro_on
@@ -94,17 +89,18 @@ def main(argv=None) -> int:
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     env, reactive, meta = catch_pipeline(a.throws, a.seed, correction=False)
-    frame = spread = None
+    frame = FINGERS_UP_FRAME if a.fingers_up else None
+    spread = None
     if a.brain_frame is not None:
         banks = a.brain_frame or [f"assets/handover/pipeline_s45_s{s}.npz" for s in (60, 61, 62, 63)]
         frame, spread = brain_frame(banks)
     env.reactive = IKArm(env, reactive, AIM_POINT, a.orient, a.iters, a.lead, until=a.until, after=a.after,
-                         fingers_up=a.fingers_up, frame=frame)
+                         frame=frame)
     m = measure(env, meta)
     held = m["held"].astype(bool)
     out = {"seed": a.seed, "throws": a.throws, "orient": a.orient, "iters": a.iters, "lead": a.lead,
            "until": a.until, "after": a.after, "fingers_up": a.fingers_up,
-           "brain_frame": frame.tolist() if frame is not None else None, "brain_frame_spread_deg": spread,
+           "brain_frame": frame.tolist() if a.brain_frame is not None else None, "brain_frame_spread_deg": spread,
            "held": float(held.mean()), "held_count": int(held.sum()),
            "held_by_shape": {s: float(held[m["shape"] == i].mean()) for i, s in
                              enumerate(("sphere", "cube", "capsule", "prism"))},

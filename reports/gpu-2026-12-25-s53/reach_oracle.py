@@ -28,6 +28,9 @@ import warp as wp
 POS_TOL, ANGLE_TOL, MIN_T = 0.03, 60.0, 0.15
 RANDOM_STARTS = 6
 DAMPING, ORIENT_DAMPING, ITERS, POLISH, EPS = 0.02, 0.1, 80, 20, 1e-3
+FINGERS_UP_FRAME = torch.tensor([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+"""PalmIK's frame for the palm normal against the velocity and the finger axis as near world up as that allows
+(velocity_frame's first two axes)."""
 
 
 def second_task(Jp: torch.Tensor, Jp_inv: torch.Tensor, Jo: torch.Tensor, r: torch.Tensor) -> torch.Tensor:
@@ -46,15 +49,14 @@ def pinv_first(Jp: torch.Tensor) -> torch.Tensor:
 class PalmIK:
     """Batched task-priority IK of the arm for m rows: the aim point (AIM_POINT on the palm) onto a sampled path
     (m, T, 3; velocities vel, sample times ts (T,), usable samples `late` (T,)), the palm normal against the
-    velocity there in what that leaves free (orient=False: the aim point alone; fingers_up: with it the finger axis
-    as near world up as that normal allows, as the brain's hand-overs mostly come: fingers up, the object moving
-    towards the wrist; frame, a (3, 3) rotation: the hand's axes as that rotation of velocity_frame's, normal and
-    finger axis both)."""
+    velocity there in what that leaves free (orient=False: the aim point alone; frame, a (3, 3) rotation: the hand's
+    axes as that rotation of velocity_frame's, normal and finger axis both, e.g. FINGERS_UP_FRAME, as the brain's
+    hand-overs mostly come: fingers up, the object moving towards the wrist)."""
 
-    def __init__(self, re, m: int, point, orient: bool = True, fingers_up: bool = False, frame=None):
+    def __init__(self, re, m: int, point, orient: bool = True, frame=None):
         from warp_hand.arm import ArmFK
 
-        self.re, self.m, self.orient, self.fingers_up, self.frame = re, m, orient, fingers_up, frame
+        self.re, self.m, self.orient, self.frame = re, m, orient, frame
         self.fk = ArmFK(re.arm, m * 8, re.wp_device)
         self.local = re.palm_centre + torch.tensor([*point, 0.0])
         self.nudges = torch.cat([torch.zeros(1, 7), torch.eye(7) * EPS])
@@ -70,6 +72,11 @@ class PalmIK:
         R = quat_matrix(wp.to_torch(rot))
         aim = wp.to_torch(pos) + (R @ self.local[:, None])[..., 0]
         return aim.reshape(m, 8, 3), R[:, :, 2].reshape(m, 8, 3), R[:, :, 1].reshape(m, 8, 3)
+
+    def jacobians(self, q: torch.Tensor):
+        """At q: the aim point, palm normal and finger axis (m, 3) and their Jacobians (m, 3, 7), by pose's nudges."""
+        axes = self.pose(q)
+        return [x[:, 0] for x in axes], [((x[:, 1:] - x[:, :1]) / EPS).transpose(1, 2) for x in axes]
 
     def meet(self, aim, path, vel, ts, late):
         """The path's point nearest the aim point (m, 3) among the usable samples, the unit velocity there and its
@@ -88,20 +95,13 @@ class PalmIK:
         leave the two tasks in a tug); the angles, clamped to the limits each round."""
         re = self.re
         for i in range(iters + polish):
-            aim, nrm, fing = self.pose(q)
-            near, vhat, _ = self.meet(aim[:, 0], path, vel, ts, late)
-            rp, ro = (near - aim[:, 0])[..., None], (-vhat - nrm[:, 0])[..., None]
-            Jo = ((nrm[:, 1:] - nrm[:, :1]) / EPS).transpose(1, 2)
+            (aim, nrm, fing), (Jp, Jo, Jf) = self.jacobians(q)
+            near, vhat, _ = self.meet(aim, path, vel, ts, late)
+            rp, ro = (near - aim)[..., None], (-vhat - nrm)[..., None]
             if self.frame is not None:  # the normal and the finger axis of velocity_frame(vhat) @ frame
                 want = velocity_frame(vhat) @ self.frame
-                ro = torch.cat([(want[:, :, 2] - nrm[:, 0])[..., None], (want[:, :, 1] - fing[:, 0])[..., None]], 1)
-                Jo = torch.cat([Jo, ((fing[:, 1:] - fing[:, :1]) / EPS).transpose(1, 2)], dim=1)
-            elif self.fingers_up:  # and the finger axis as near world up as that normal allows
-                up = torch.tensor([0.0, 1.0, 0.0]).expand_as(vhat)
-                want = torch.nn.functional.normalize(up - (up * -vhat).sum(1, keepdim=True) * -vhat, dim=1)
-                ro = torch.cat([ro, (want - fing[:, 0])[..., None]], dim=1)
-                Jo = torch.cat([Jo, ((fing[:, 1:] - fing[:, :1]) / EPS).transpose(1, 2)], dim=1)
-            Jp = ((aim[:, 1:] - aim[:, :1]) / EPS).transpose(1, 2)  # (m, 3, 7)
+                ro = torch.cat([(want[:, :, 2] - nrm)[..., None], (want[:, :, 1] - fing)[..., None]], 1)
+                Jo = torch.cat([Jo, Jf], dim=1)
             Jp_inv = pinv_first(Jp)
             dq = Jp_inv @ rp
             if self.orient and i < iters:
@@ -125,21 +125,28 @@ def velocity_frame(vhat: torch.Tensor) -> torch.Tensor:
     return torch.stack([e1, e2, torch.cross(e1, e2, dim=1)], dim=2)
 
 
-def ballistic(re, p0: torch.Tensor, v0: torch.Tensor, ts: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """Positions and velocities (n, T, 3) at times ts (T,) of throws from p0, v0 (n, 3)."""
-    return p0[:, None] + v0[:, None] * ts[:, None] + 0.5 * re.g * ts[:, None] ** 2, v0[:, None] + re.g * ts[:, None]
+def flight(re, ts: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """The object's positions (ReactiveEnv.ballistic) and velocities (n, T, 3) at times ts (T,) from now."""
+    return re.ballistic(ts), re.obj_vel[:, None] + re.g * ts[:, None]
 
 
-def solve(re, p0: torch.Tensor, v0: torch.Tensor, q_starts: torch.Tensor, point,
-          fingers_up: bool = False, frame=None) -> dict[str, torch.Tensor]:
-    """The oracle's solve for n throws (start p0, v0: (n, 3)) from S starts each (q_starts: (S, n, 7)): per throw the
-    best start's aim error [m], angle off head-on [deg], meeting time [s] and angles (n, 7)."""
+def oracle_starts(re, seed: int) -> torch.Tensor:
+    """The solve's starts (S, n, 7): the arm's angles now, the limits' middle and RANDOM_STARTS random poses."""
+    n = re.num_envs
+    g = torch.Generator().manual_seed(seed)
+    rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
+    return torch.cat([re.q[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
+
+
+def solve(re, q_starts: torch.Tensor, point, frame=None) -> dict[str, torch.Tensor]:
+    """The oracle's solve for the n throws of re from where their objects are now, from S starts each (q_starts:
+    (S, n, 7)): per throw the best start's aim error [m], angle off head-on [deg], meeting time [s] and angles."""
     S, n, _ = q_starts.shape
     ts = torch.linspace(0.0, 2.0, 201)
-    path, vel = ballistic(re, p0, v0, ts)
+    path, vel = flight(re, ts)
     path, vel = path.repeat(S, 1, 1), vel.repeat(S, 1, 1)
     late = ts >= MIN_T  # the meeting point: not the throw's first MIN_T s
-    ik = PalmIK(re, S * n, point, fingers_up=fingers_up, frame=frame)
+    ik = PalmIK(re, S * n, point, frame=frame)
     q = ik.steps(q_starts.reshape(S * n, 7).clone(), path, vel, ts, late, ITERS, POLISH)
     err, angle, t_meet = ik.judge(q, path, vel, ts, late)
     ticks = ((q - q_starts[0].repeat(S, 1)).abs().max(dim=1).values / math.radians(re.cfg.action_deg)).ceil()
@@ -188,13 +195,7 @@ def main(argv=None) -> int:
     p.add_argument("--json", default=None)
     a = p.parse_args(argv)
     env, _, meta = catch_pipeline(a.throws, a.seed)
-    re = env.reactive_env
-    p0, v0, q0 = re.obj_pos.clone(), re.obj_vel.clone(), re.q.clone()
-    n = a.throws
-    g = torch.Generator().manual_seed(a.seed)
-    rand = re.qmin + (re.qmax - re.qmin) * torch.rand(RANDOM_STARTS, n, 7, generator=g)
-    starts = torch.cat([q0[None], ((re.qmin + re.qmax) / 2).expand(1, n, 7), rand])
-    o = solve(re, p0, v0, starts, AIM_POINT)
+    o = solve(env.reactive_env, oracle_starts(env.reactive_env, a.seed), AIM_POINT)  # before measure moves them
     m = measure(env, meta)
     held = m["held"].astype(bool)
     off = m["aim_offset_m"]
@@ -202,7 +203,7 @@ def main(argv=None) -> int:
     in_time = met & (o["ticks"] * env.tick <= o["t_meet"]).numpy()
     pos_only = (o["err"] <= POS_TOL).numpy()
     arm_miss = ~held & (np.isnan(off) | (off >= 0.11))
-    out = {"seed": a.seed, "throws": n, "held": float(held.mean()), "tick_s": env.tick,
+    out = {"seed": a.seed, "throws": a.throws, "held": float(held.mean()), "tick_s": env.tick,
            "oracle_met": float(met.mean()), "oracle_in_time": float(in_time.mean()),
            "oracle_position_only": float(pos_only.mean()),
            "held_throws_met": share(met, held), "held_throws_in_time": share(in_time, held),
