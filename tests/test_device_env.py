@@ -119,3 +119,22 @@ def test_the_bank_stage_keeps_its_banks_when_told_or_when_too_many_would_come_ba
     res, final, banks = _bank_stage(tmp_path / "six", "70 71 72 73 74 75")
     assert res.returncode == 0 and sorted(p.name for p in final.iterdir()) == ["all.tgz"]
     assert "6 banks, more than 5: not fetched" in res.stdout and len(list(banks.glob("*.npz"))) == 6
+
+
+def test_the_seeds_stage_runs_every_policy_on_every_seed_side_by_side(tmp_path):
+    """Session 54: SEEDS_PAR=K runs the seeds stage's pipeline runs K at a time; each (policy, seed) writes its own
+    JSON, and each policy folder gets the shipped timing brain."""
+    root = tmp_path / "checkout"
+    (root / "assets" / "policies").mkdir(parents=True)
+    for ext in ("pt", "json"):
+        (root / "assets" / "policies" / f"timing.{ext}").write_text("timing")
+    pols = [tmp_path / "pol_a", tmp_path / "pol_b"]
+    for p in pols:
+        p.mkdir()
+    res, _, _ = _bank_stage(tmp_path, "", STAGES="seeds", SEEDS="3 4 5", SEEDS_PAR="3",
+                            SEEDS_POLS=" ".join(map(str, pols)))
+    assert res.returncode == 0, res.stderr
+    out = tmp_path / "res"
+    assert sorted(p.name for p in out.glob("seeds_*.json")) == [f"seeds_{n}_s{s}.json" for n in "ab" for s in (3, 4, 5)]
+    assert all((p / "timing.pt").read_text() == "timing" for p in pols)
+    assert res.stdout.count("seeds ") == 6

@@ -40,7 +40,8 @@
 #            (session 49: `handover` runs the scripted aim correction on top of the reactive brain by default,
 #            --aim-gain 0.5 --aim-deadband 0.05, as `catch`; SEEDS_AIM=G passes `--aim-gain G` into
 #            seeds_NAME_aimG_sSEED.json: SEEDS_AIM=0 is the brains alone, as every GPU seeds figure before session 49,
-#            the shipped 4,333; the bank stage records with the default, as `catch` runs it)
+#            the shipped 4,333; the bank stage records with the default, as `catch` runs it; session 54: SEEDS_PAR=K, K
+#            runs side by side)
 #   assist   session 50: tools/aim_assist.py's settings of the scripted aim correction swept on $SEEDS at 2048 throws,
 #            $ASSIST_PAR (default 4) runs side by side; ASSIST_GRID="name:gain:deadband:horizon:px:py ..."
 #   arm      session 42: the reactive brain in the "pipeline" arena (warp_hand/envs/pipeline_arm.py: the arm acts in the
@@ -244,16 +245,20 @@ PY
     if [ "${SEEDS_SHIPPED:-1}" != 0 ]; then
       pol_dir /tmp/pol_shipped reactive=assets/policies/reactive proactive_soft=assets/policies/proactive_soft
     fi
+    # (session 54: SEEDS_PAR=K runs K of them side by side, default 1; one run of 2,048 throws leaves the card idle
+    # most of the time, its ticks waiting on the host)
+    seed_run() {  # POLICY_DIR NAME SEED
+      local f="$OUT/seeds_$2${SEEDS_AIM:+_aim$SEEDS_AIM}_s$3"
+      timeout $((90 * ${SEEDS_PAR:-1})) python -m warp_hand.handover --throws 2048 --hand soft --device cuda \
+        --meta trained --seed $3 --policies "$1" ${SEEDS_AIM:+--aim-gain $SEEDS_AIM} > "$f.json" 2> "$f.err"
+      echo "seeds $2 ${SEEDS_AIM:+aim $SEEDS_AIM }$3: $(head -c 120 "$f.json")"
+    }
+    export -f seed_run; export OUT SEEDS_AIM SEEDS_PAR
     for pol in ${SEEDS_POLS:-/tmp/pol_*}; do
       [ "${SEEDS_SHIPPED:-1}" = 0 ] && [ "$pol" = /tmp/pol_shipped ] && continue  # an earlier call's copy
-      [ "$pol" = /tmp/pol_timing ] || pol_dir "$pol" timing=assets/policies/timing; n=${pol#/tmp/pol_}  # pol_timing: its own
-      for s in ${SEEDS:-15 16 17}; do
-        timeout 90 python -m warp_hand.handover --throws 2048 --hand soft --device cuda --meta trained --seed $s \
-          --policies "$pol" ${SEEDS_AIM:+--aim-gain $SEEDS_AIM} > "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.json" \
-          2> "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.err"
-        echo "seeds $n ${SEEDS_AIM:+aim $SEEDS_AIM }$s: $(head -c 120 "$OUT/seeds_${n}${SEEDS_AIM:+_aim$SEEDS_AIM}_s$s.json")"
-      done; pack
-    done ;;
+      [ "$pol" = /tmp/pol_timing ] || pol_dir "$pol" timing=assets/policies/timing; n=${pol##*/pol_}  # pol_timing: its own
+      for s in ${SEEDS:-15 16 17}; do echo "$pol $n $s"; done
+    done | xargs -P "${SEEDS_PAR:-1}" -L 1 bash -c 'seed_run "$@"' _ ;;
   assist)  # session 50: tools/aim_assist.py's sweep of the scripted aim correction, 2048 throws of each of $SEEDS with
     # the shipped brains, $ASSIST_PAR runs at a time; ASSIST_GRID="name:gain:deadband:horizon:px:py ..." ->
     # assist_NAME_sSEED.json (gain 0: the brains alone)
