@@ -3,29 +3,17 @@ seeds 22-33 (2,048 throws each, `seeds/`) and the 23 CPU seeds (512 each, `cpu_p
 figures (`reach_oracle/`). Run from the repository root: python reports/gpu-2026-12-25-s53/summarize.py"""
 import glob
 import json
-import re
-import statistics
+import sys
+
+sys.path.insert(0, "tools")
+from seed_compare import against as paired  # noqa: E402  (session 54: the helpers moved there)
+from seed_compare import held, line  # noqa: E402
 
 HERE, S52 = "reports/gpu-2026-12-25-s53", "reports/gpu-2026-12-25-s52"
 
 
-def held(pattern: str) -> dict[int, int]:
-    """Seed -> throws held, from the pipeline JSONs matching pattern (a whole file, or its last line: the GPU's)."""
-    out = {}
-    for f in glob.glob(pattern):
-        text = open(f).read().strip()
-        r = json.loads(text if text.startswith("{\n") else text.splitlines()[-1])
-        out[int(re.search(r"_s(\d+)\.json$", f).group(1))] = round(r["held"] * r["envs"])
-    return out
-
-
 def against(name: str, new: dict[int, int], base: dict[int, int]) -> None:
-    seeds = sorted(new)
-    d = [new[s] - base[s] for s in seeds]
-    t = statistics.mean(d) / (statistics.stdev(d) / len(d) ** 0.5)
-    print(f"{name}: {sum(new.values()):,} against {sum(base[s] for s in seeds):,} on seeds {seeds[0]}-{seeds[-1]} "
-          f"({len(seeds)}): {sum(d):+d} (ahead on {sum(x > 0 for x in d)}, behind on {sum(x < 0 for x in d)}, "
-          f"paired t {t:.2f})")
+    print(line(name, paired(new, base)))
 
 
 gpu_base = held(f"{S52}/seeds/seeds_l60_s*.json")
