@@ -48,8 +48,10 @@
 #            whole pipeline with the frozen shipped timing and soft brains, paid for the catch) for $MINUTES minutes at
 #            $ARM_ENVS envs (default 4096), config $ARM_CFG (default train/configs/reactive_pipeline_catch_frozen.json:
 #            session 43, the actor's observation normalizer kept as the checkpoint brought it), from $ARM_INIT
-#            (default the shipped reactive brain's checkpoint, session 47's run after 815 GPU iterations, with its
-#            optimizer state, reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt; sessions 43-46 had
+#            (default the shipped reactive brain's checkpoint, session 54's edges run, 296 iterations on from session
+#            47's, with its optimizer state, reports/gpu-2026-12-25-s54/checkpoints/reactive_arena_s54_edges_296.pt;
+#            sessions 47-53 had session 47's reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt (815 GPU
+#            iterations); sessions 43-46 had
 #            session 43's reports/gpu-2026-12-22-s43/checkpoints/reactive_arena_frozen_199.pt; session 42's start was the CPU run
 #            B's reports/cpu-2026-12-22-s42/checkpoints/reactive_arena_B_271.pt; TRAINING.md sessions 42-43; resumed
 #            where the warm machine has the run); the frozen soft brain is $ARM_SOFT.pt (default
@@ -187,7 +189,7 @@ print(f\"{r['env_substeps_per_s_training']:,.0f} env-substeps/s training, object
     for run in $runs; do
       IFS=: read -r name cfg <<< "$run"
       if [ -f /tmp/runs/$name/latest.pt ]; then start=(--resume /tmp/runs/$name/latest.pt)
-      else start=(--init "${ARM_INIT:-reports/gpu-2026-12-22-s47/checkpoints/reactive_arena_s47_815.pt}"); fi
+      else start=(--init "${ARM_INIT:-reports/gpu-2026-12-25-s54/checkpoints/reactive_arena_s54_edges_296.pt}"); fi
       RUN=$name bash tools/device_train.sh "${MINUTES:-6}" reactive --hand soft --num-envs "${ARM_ENVS:-4096}" --seed 5 \
         --config "$cfg" --max-iterations 100000 "${start[@]}" --proactive-policy "$soft.pt" > "$OUT/dt_$name.txt" 2>&1 &
     done

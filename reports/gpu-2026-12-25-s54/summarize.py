@@ -1,0 +1,23 @@
+"""Session 54's comparisons: the arena runs (edges, lr3e5) and the soft brain at 3e-5 (l60lr3e5) against the shipped
+brains on the GPU seeds 22-33 (2,048 throws each, `seeds/`; `seeds_shipped_*` re-ran the shipped brains on this card:
+session 52's figures seed for seed), and the arena runs on the 23 CPU seeds (512 each, `cpu_NAME/`) against session
+52's `cpu_l60/` (the shipped brains). Run from the repository root: python reports/gpu-2026-12-25-s54/summarize.py"""
+import sys
+
+sys.path.insert(0, "tools")
+from seed_compare import against, held, line  # noqa: E402
+
+HERE, S52 = "reports/gpu-2026-12-25-s54", "reports/gpu-2026-12-25-s52"
+gpu_base = held(f"{S52}/seeds/seeds_l60_s*.json")
+print(line("GPU shipped, re-run", against(held(f"{HERE}/seeds/seeds_shipped_s*.json"), gpu_base)))
+for run in ("edges", "lr3e5", "l60lr3e5"):
+    print(line(f"GPU {run}", against(held(f"{HERE}/seeds/seeds_{run}_s*.json"), gpu_base)))
+cpu_base = held(f"{S52}/cpu_l60/cpu_l60_s*.json")
+for run in ("edges", "lr3e5"):
+    cpu = held(f"{HERE}/cpu_{run}/cpu_{run}_s*.json")
+    if cpu:
+        print(line(f"CPU {run}", against(cpu, cpu_base)))
+        for lo, hi in ((5, 9), (15, 32)):
+            seeds = [s for s in range(lo, hi + 1) if s in cpu]
+            if seeds:
+                print(line(f"  seeds {lo}-{hi}", against({s: cpu[s] for s in seeds}, cpu_base)))
