@@ -27,3 +27,9 @@ def test_it_reads_whole_files_and_log_tails_and_pairs_common_seeds(tmp_path):
     assert sc.line("a", r) == "a: 384 against 512 on seeds 1-2 (2): -128 (ahead on 0, behind on 1, paired t -1.00)"
     spread = {s: 1 for s in (5, 6, 7, 9, 15, 16)}
     assert "on seeds 5-7, 9, 15-16 (6)" in sc.line("b", sc.against(spread, spread))
+
+
+def test_a_failed_run_is_named(tmp_path):
+    (tmp_path / "seeds_c_s4.json").write_text("Traceback (most recent call last):\n  ...\n")
+    with pytest.raises(ValueError, match="seeds_c_s4.json"):
+        sc.held(str(tmp_path / "seeds_c_s*.json"))

@@ -248,7 +248,7 @@ PY
       pol_dir /tmp/pol_shipped reactive=assets/policies/reactive proactive_soft=assets/policies/proactive_soft
     fi
     # (session 54: SEEDS_PAR=K runs K of them side by side, default 1; one run of 2,048 throws leaves the card idle
-    # most of the time, its ticks waiting on the host)
+    # most of the time, its ticks waiting on the host; all.tgz is packed once, after the last run)
     seed_run() {  # POLICY_DIR NAME SEED
       local f="$OUT/seeds_$2${SEEDS_AIM:+_aim$SEEDS_AIM}_s$3"
       timeout $((90 * ${SEEDS_PAR:-1})) python -m warp_hand.handover --throws 2048 --hand soft --device cuda \

@@ -27,7 +27,10 @@ def held(pattern: str) -> dict[int, int]:
         try:
             r = json.loads(text)
         except json.JSONDecodeError:
-            r = json.loads(text.splitlines()[-1])
+            try:
+                r = json.loads(text.splitlines()[-1] if text else "")
+            except json.JSONDecodeError:
+                raise ValueError(f"{f}: neither a JSON file nor a log ending in one (a run that failed?)") from None
         out[int(m.group(1))] = round(r["held"] * r["envs"])
     return out
 
