@@ -2,6 +2,7 @@
 brains on the GPU seeds 22-33 (2,048 throws each, `seeds/`; `seeds_shipped_*` re-ran the shipped brains on this card:
 session 52's figures seed for seed), and the arena runs on the 23 CPU seeds (512 each, `cpu_NAME/`) against session
 52's `cpu_l60/` (the shipped brains). Run from the repository root: python reports/gpu-2026-12-25-s54/summarize.py"""
+import json
 import sys
 
 sys.path.insert(0, "tools")
@@ -21,3 +22,15 @@ for run in ("edges", "lr3e5"):
             seeds = [s for s in range(lo, hi + 1) if s in cpu]
             if seeds:
                 print(line(f"  seeds {lo}-{hi}", against({s: cpu[s] for s in seeds}, cpu_base)))
+# where the new arm gains: session 52's miss_bins.py (the shipped brains, seeds 5-6) with session 47's arm (its run in
+# session 52) and with this session's (miss_bins/), pooled over both seeds
+for key in ("by_target_lateral_m", "by_target_height_m", "by_aim_offset_cm"):
+    for tag, folder in (("session 47's arm", f"{S52}/miss_bins"), ("session 54's arm", f"{HERE}/miss_bins")):
+        pooled: dict[str, list[int]] = {}
+        for s in (5, 6):
+            with open(f"{folder}/miss_bins_s{s}.json") as f:
+                for b in json.load(f)[key]:
+                    n_h = pooled.setdefault(b["bin"], [0, 0])
+                    n_h[0] += b["throws"]
+                    n_h[1] += round(b["held"] * b["throws"])
+        print(f"{key}, {tag}: " + ", ".join(f"{k} {h}/{n}" for k, (n, h) in pooled.items()))
