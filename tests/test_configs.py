@@ -31,6 +31,6 @@ def test_config_loads_for_its_learner(path):
 
 
 def test_every_config_is_described_in_the_configs_readme():
-    """train/configs/README.md "describes every config" (README.md says so); session 54 found six it did not name."""
+    """train/configs/README.md "describes every config" (README.md says so); session 54 found seven it did not name."""
     text = (CONFIGS[0].parent / "README.md").read_text()
     assert [p.name for p in CONFIGS if p.name not in text] == []
