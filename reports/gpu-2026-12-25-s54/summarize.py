@@ -24,7 +24,8 @@ for run in ("edges", "lr3e5"):
                 print(line(f"  seeds {lo}-{hi}", against({s: cpu[s] for s in seeds}, cpu_base)))
 edges = held(f"{HERE}/cpu_edges/cpu_edges_s*.json")
 for g in ("04", "06"):
-    print(line(f"CPU correction gain 0.{g[1]} against 0.5", against(held(f"{HERE}/cpu_gain{g}/gain{g}_s*.json"), edges)))
+    gain = held(f"{HERE}/cpu_gain{g}/gain{g}_s*.json")
+    print(line(f"CPU correction gain 0.{g[1]} against 0.5", against(gain, edges)))
 # where the new arm gains: session 52's miss_bins.py (the shipped brains, seeds 5-6) with session 47's arm (its run in
 # session 52) and with this session's (miss_bins/), pooled over both seeds
 for key in ("by_target_lateral_m", "by_target_height_m", "by_aim_offset_cm"):
