@@ -14,18 +14,14 @@ print(line("GPU shipped, re-run", against(held(f"{HERE}/seeds/seeds_shipped_s*.j
 for run in ("edges", "lr3e5", "l60lr3e5"):
     print(line(f"GPU {run}", against(held(f"{HERE}/seeds/seeds_{run}_s*.json"), gpu_base)))
 cpu_base = held(f"{S52}/cpu_l60/cpu_l60_s*.json")
-for run in ("edges", "lr3e5"):
-    cpu = held(f"{HERE}/cpu_{run}/cpu_{run}_s*.json")
-    if cpu:
-        print(line(f"CPU {run}", against(cpu, cpu_base)))
-        for lo, hi in ((5, 9), (15, 32)):
-            seeds = [s for s in range(lo, hi + 1) if s in cpu]
-            if seeds:
-                print(line(f"  seeds {lo}-{hi}", against({s: cpu[s] for s in seeds}, cpu_base)))
-edges = held(f"{HERE}/cpu_edges/cpu_edges_s*.json")
+cpu = {run: held(f"{HERE}/cpu_{run}/cpu_{run}_s*.json") for run in ("edges", "lr3e5")}
+for run, runs in cpu.items():
+    print(line(f"CPU {run}", against(runs, cpu_base)))
+    for lo, hi in ((5, 9), (15, 32)):
+        print(line(f"  seeds {lo}-{hi}", against({s: n for s, n in runs.items() if lo <= s <= hi}, cpu_base)))
 for g in ("04", "06"):
     gain = held(f"{HERE}/cpu_gain{g}/gain{g}_s*.json")
-    print(line(f"CPU correction gain 0.{g[1]} against 0.5", against(gain, edges)))
+    print(line(f"CPU correction gain 0.{g[1]} against 0.5", against(gain, cpu["edges"])))
 # where the new arm gains: session 52's miss_bins.py (the shipped brains, seeds 5-6) with session 47's arm (its run in
 # session 52) and with this session's (miss_bins/), pooled over both seeds
 for key in ("by_target_lateral_m", "by_target_height_m", "by_aim_offset_cm"):
